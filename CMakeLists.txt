@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.18)
+project(rotbeam VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 17)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(ROTBEAM_WERROR "Treat warnings as errors" OFF)
+option(ROTBEAM_BUILD_TESTS "Build the test suite" ON)
+option(ROTBEAM_BUILD_BENCH "Build the benchmark programs" ON)
+
+include(GNUInstallDirs)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+
+set(ROTBEAM_WARN -Wall -Wextra -Wpedantic)
+if(ROTBEAM_WERROR)
+  list(APPEND ROTBEAM_WARN -Werror)
+endif()
+
+# ---- the library -------------------------------------------------------------------------
+file(GLOB ROTBEAM_LIB_SOURCES CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/src/core/*.c
+     ${PROJECT_SOURCE_DIR}/src/model/*.c
+     ${PROJECT_SOURCE_DIR}/src/fe/*.c
+     ${PROJECT_SOURCE_DIR}/src/linalg/*.c
+     ${PROJECT_SOURCE_DIR}/src/modal/*.c)
+add_library(rotbeam ${ROTBEAM_LIB_SOURCES})
+target_include_directories(rotbeam
+  PUBLIC  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(rotbeam PRIVATE _DEFAULT_SOURCE)
+target_compile_options(rotbeam PRIVATE ${ROTBEAM_WARN})
+target_link_libraries(rotbeam PRIVATE PkgConfig::LAPACKE PkgConfig::OPENBLAS PkgConfig::INIH m)
+set_target_properties(rotbeam PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
+                      PUBLIC_HEADER ${PROJECT_SOURCE_DIR}/include/rotbeam.h)
+
+# ---- the command-line tool ---------------------------------------------------------------
+file(GLOB ROTBEAM_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.c)
+add_executable(rotbeam_cli ${ROTBEAM_CLI_SOURCES})
+set_target_properties(rotbeam_cli PROPERTIES OUTPUT_NAME rotbeam)
+target_compile_definitions(rotbeam_cli PRIVATE _DEFAULT_SOURCE)
+target_compile_options(rotbeam_cli PRIVATE ${ROTBEAM_WARN})
+target_include_directories(rotbeam_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+target_link_libraries(rotbeam_cli PRIVATE rotbeam PkgConfig::PLPLOT m)
+
+# ---- install: library, header, pkg-config file, CLI ----------------------------------------
+configure_file(${PROJECT_SOURCE_DIR}/cmake/rotbeam.pc.in ${PROJECT_BINARY_DIR}/rotbeam.pc @ONLY)
+install(TARGETS rotbeam rotbeam_cli
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        PUBLIC_HEADER DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/rotbeam.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# ---- tests and benchmarks ----------------------------------------------------------------
+if(ROTBEAM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ROTBEAM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,218 @@
+/*
+ * rotbeam.h — the public contract of librotbeam.
+ *
+ * Dynamics and vibration control of a flexible Euler–Bernoulli beam on a rotating hub,
+ * after Yang, Jiang & Chen, J. Sound Vib. 274 (2004) (“the paper”).
+ *
+ * Conventions
+ *  - SI units everywhere (kg, m, s, N, rad).
+ *  - Every function that can fail returns an rb_status (0 = RB_OK, negative = error) and,
+ *    when given a non-NULL rb_error*, fills it with a one-line human readable message.
+ *  - Handles are opaque, made by *_create and released by *_destroy; destroy(NULL) is a no-op.
+ *  - The library never prints, never exits and keeps no mutable global state: independent
+ *    handles may be used from different threads at the same time.
+ */
+#ifndef ROTBEAM_H
+#define ROTBEAM_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define ROTBEAM_VERSION_MAJOR 0
+#define ROTBEAM_VERSION_MINOR 1
+#define ROTBEAM_VERSION_PATCH 0
+#define ROTBEAM_VERSION_STRING "0.1.0"
+
+/** Run-time version string, e.g. "0.1.0". */
+const char *rb_version(void);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Status codes                                                                               */
+/* ------------------------------------------------------------------------------------------ */
+
+#define RB_STATUS_LIST(X)                                                                    \
+    X(RB_OK, 0, "success")                                                                   \
+    X(RB_ERR_NOMEM, -1, "out of memory")                                                     \
+    X(RB_ERR_INVALID, -2, "invalid argument")                                                \
+    X(RB_ERR_RANGE, -3, "value out of range")                                                \
+    X(RB_ERR_PARSE, -4, "syntax error")                                                      \
+    X(RB_ERR_UNKNOWN_KEY, -5, "unknown section or key")                                      \
+    X(RB_ERR_IO, -6, "input/output error")                                                   \
+    X(RB_ERR_LAPACK, -7, "linear algebra failure")                                           \
+    X(RB_ERR_NOCONV, -8, "no convergence")                                                   \
+    X(RB_ERR_UNSUPPORTED, -9, "unsupported combination of options")                          \
+    X(RB_ERR_CANCELLED, -10, "cancelled by the caller")
+
+typedef enum rb_status {
+#define RB_STATUS_ENUM_(name, value, text) name = value,
+    RB_STATUS_LIST(RB_STATUS_ENUM_)
+#undef RB_STATUS_ENUM_
+} rb_status;
+
+/** "RB_ERR_RANGE" etc.; "RB_UNKNOWN_STATUS" for values not in the list. */
+const char *rb_status_name(rb_status s);
+/** A short generic text for the code ("value out of range"). */
+const char *rb_status_text(rb_status s);
+
+#define RB_ERROR_MESSAGE_SIZE 512
+
+/** Filled by failing calls: the status and one line naming what went wrong and where. */
+typedef struct rb_error {
+    rb_status status;
+    char message[RB_ERROR_MESSAGE_SIZE];
+} rb_error;
+
+/* ------------------------------------------------------------------------------------------ */
+/* Physical parameters (a plain struct the user may fill directly)                             */
+/* ------------------------------------------------------------------------------------------ */
+
+typedef struct rb_beam_params {
+    double density;        /**< rho [kg/m^3], > 0 */
+    double youngs_modulus; /**< E [N/m^2], > 0 */
+    double area;           /**< A [m^2], > 0 */
+    double second_moment;  /**< I [m^4], bending about the hub axis (in-plane bending), > 0 */
+    double length;         /**< L [m], > 0 */
+} rb_beam_params;
+
+typedef struct rb_hub_params {
+    double inertia; /**< I_h [kg m^2], >= 0 */
+    double radius;  /**< R [m], >= 0 */
+} rb_hub_params;
+
+typedef struct rb_params {
+    rb_beam_params beam;
+    rb_hub_params hub;
+    int elements; /**< number of equal finite elements, 1..100000 */
+} rb_params;
+
+/** The paper's Table 1 system (with the errata of NOTES.md) and 20 elements. */
+void rb_params_default(rb_params *p);
+/** Checks every field against its physical range. */
+rb_status rb_params_check(const rb_params *p, rb_error *err);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Model files: INI ([beam], [hub], [mesh]) and "section.key=value" overrides                  */
+/* ------------------------------------------------------------------------------------------ */
+
+typedef struct rb_model rb_model;
+
+/** A model holding the built-in defaults (Table 1). */
+rb_status rb_model_create(rb_model **out, rb_error *err);
+void rb_model_destroy(rb_model *m);
+
+/** Reads an INI model file on top of what the model holds. Errors name file, line and key. */
+rb_status rb_model_read_ini(rb_model *m, const char *path, rb_error *err);
+/** Applies one "section.key=value" assignment (as given to --set). */
+rb_status rb_model_set(rb_model *m, const char *assignment, rb_error *err);
+/**
+ * Sets one key. `origin` and `line` only serve the error message
+ * (e.g. origin "model.ini", line 12; or origin "--set beam.length=2", line 0).
+ */
+rb_status rb_model_set_key(rb_model *m, const char *section, const char *key, const char *value,
+                           const char *origin, int line, rb_error *err);
+/** Resolves the model (width/height to A and I, cross-checks) into plain parameters. */
+rb_status rb_model_params(const rb_model *m, rb_params *out, rb_error *err);
+
+/** Description of one model key, for help texts and the README reference. */
+typedef struct rb_key_info {
+    const char *section;  /**< "beam" */
+    const char *key;      /**< "density" */
+    const char *unit;     /**< "kg/m^3" */
+    const char *range;    /**< "> 0" */
+    const char *doc;      /**< one line */
+    double default_value; /**< Table 1 value (NaN when the key has no default, e.g. width/height alternatives) */
+} rb_key_info;
+int rb_model_key_count(void);
+/** Fills info for key i in 0..rb_model_key_count()-1. */
+rb_status rb_model_key_info(int i, rb_key_info *info);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Natural frequencies against rotation speed                                                 */
+/* ------------------------------------------------------------------------------------------ */
+
+typedef enum rb_hub_bc {
+    RB_HUB_CLAMPED = 0, /**< hub turns at the prescribed constant speed */
+    RB_HUB_FREE = 1     /**< hub angle is a DOF (inertia I_h + I_b), linearised about steady spin */
+} rb_hub_bc;
+
+typedef enum rb_plane {
+    RB_PLANE_INPLANE = 0, /**< bending in the plane of rotation: K_v + W^2 (K_v2 - K_v1) */
+    RB_PLANE_FLAPWISE = 1 /**< out-of-plane bending: K_v + W^2 K_v2 (no spin softening) */
+} rb_plane;
+
+typedef enum rb_modal_model {
+    RB_MODAL_SIMPLIFIED = 0, /**< transverse field only (Eqs. 47-48) */
+    RB_MODAL_FULL = 1        /**< axial + transverse, gyroscopic Coriolis coupling (Eqs. 44-46) */
+} rb_modal_model;
+
+typedef enum rb_field { RB_FIELD_TRANSVERSE = 0, RB_FIELD_AXIAL = 1 } rb_field;
+
+typedef struct rb_modal_options {
+    rb_hub_bc hub;
+    rb_plane plane;
+    rb_modal_model model;
+    int count; /**< number of modes wanted, >= 1 */
+} rb_modal_options;
+
+/** clamped, in-plane, simplified, 5 modes. */
+void rb_modal_options_default(rb_modal_options *o);
+
+/**
+ * A modal "plan": the finite-element matrices are assembled once in rb_modal_create and
+ * every rb_modal_solve reuses them (the shape of FFTW's plan/execute).
+ */
+typedef struct rb_modal rb_modal;
+
+rb_status rb_modal_create(const rb_params *p, const rb_modal_options *o, rb_modal **out, rb_error *err);
+void rb_modal_destroy(rb_modal *m);
+
+/** Number of generalized coordinates of a mode shape (the layout is described in docs/). */
+int rb_modal_shape_size(const rb_modal *m);
+
+/**
+ * Natural frequencies at hub speed `speed` [rad/s], ascending.
+ *  omega[count]           frequencies [rad/s]
+ *  axial_fraction[count]  share of the mode's kinetic energy in the axial field (NULL allowed)
+ *  shapes[count*size]     mass-normalised real mode shapes (NULL allowed; for the gyroscopic
+ *                         full model: the real part after rotating the largest entry to real)
+ */
+rb_status rb_modal_solve(rb_modal *m, double speed, double *omega, double *axial_fraction,
+                         double *shapes, rb_error *err);
+
+/** Called between speeds with the fraction done in [0,1]; a non-zero return cancels. */
+typedef int (*rb_progress_fn)(void *user, double fraction);
+
+/** One point of a Campbell diagram. */
+typedef struct rb_mode_point {
+    double speed;          /**< hub speed [rad/s] */
+    int mode;              /**< 1-based rank by frequency at this speed */
+    double omega;          /**< natural frequency [rad/s] */
+    int branch;            /**< 1-based branch number, kept across speeds by the MAC */
+    double mac;            /**< MAC with the matched mode of the previous speed (1 at the first) */
+    int ambiguous;         /**< 1 when the MAC match is not clear-cut */
+    rb_field field;        /**< mostly axial or mostly transverse */
+    double axial_fraction; /**< share of kinetic energy in the axial field */
+} rb_mode_point;
+
+typedef struct rb_campbell rb_campbell;
+
+/** Sweeps the speeds in the given order and tracks branches from one speed to the next. */
+rb_status rb_campbell_compute(const rb_params *p, const rb_modal_options *o, const double *speeds,
+                              int nspeeds, rb_progress_fn progress, void *user, rb_campbell **out,
+                              rb_error *err);
+void rb_campbell_destroy(rb_campbell *c);
+int rb_campbell_speed_count(const rb_campbell *c);
+int rb_campbell_mode_count(const rb_campbell *c);
+rb_status rb_campbell_get(const rb_campbell *c, int ispeed, int imode, rb_mode_point *out);
+
+/** sqrt(rho A L^4 / (E I)) [s]: multiply a frequency or speed by it to get omega-bar or lambda. */
+double rb_params_time_scale(const rb_params *p);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ROTBEAM_H */

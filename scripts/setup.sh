@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# rotbeam set-up: installs the Debian 12 packages the project needs (when missing) and builds.
+# Usage: scripts/setup.sh [--no-build]
+# Run as root (or with sudo). Non-root without the packages: prints the apt-get line to run.
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+
+PKGS=(build-essential cmake pkgconf
+      liblapacke-dev libopenblas-dev
+      libsundials-dev
+      libinih-dev
+      libcmocka-dev
+      libplplot-dev plplot-driver-cairo)
+
+missing=()
+for p in "${PKGS[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]})); then
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "rotbeam setup: missing packages: ${missing[*]}" >&2
+    echo "run as root:  apt-get update && apt-get install -y --no-install-recommends ${missing[*]}" >&2
+    exit 1
+  fi
+  echo "rotbeam setup: installing ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q
+  apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+if [ "${1:-}" = "--no-build" ]; then exit 0; fi
+
+build=${ROTBEAM_BUILD_DIR:-$here/build}
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DROTBEAM_WERROR=ON >/dev/null
+cmake --build "$build" -j"$(nproc)"

@@ -1,0 +1,26 @@
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+
+# Every tests/test_*.c is one cmocka program and one ctest test. They may include the
+# library's private headers (src/) to test internals against independent references.
+file(GLOB ROTBEAM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+foreach(src ${ROTBEAM_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_compile_definitions(${name} PRIVATE _DEFAULT_SOURCE
+      ROTBEAM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+      ROTBEAM_CLI="$<TARGET_FILE:rotbeam_cli>")
+  target_compile_options(${name} PRIVATE ${ROTBEAM_WARN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${name} PRIVATE rotbeam PkgConfig::CMOCKA PkgConfig::LAPACKE PkgConfig::OPENBLAS m)
+  add_dependencies(${name} rotbeam_cli)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+endforeach()
+
+# Shell-driven tests of the command-line tool (bad input, output files, plots).
+file(GLOB ROTBEAM_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.sh)
+foreach(script ${ROTBEAM_CLI_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:rotbeam_cli> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+endforeach()
