@@ -1,0 +1,124 @@
+/* Global assembly of the element matrices (Eqs. 24-35) into band storage, root clamped. */
+#include "fe/assembly.h"
+
+#include <stdlib.h>
+
+#include "core/error.h"
+#include "fe/element.h"
+
+void rb_fe_element_dofs(int e, int dv[4], int du[2])
+{
+    /* left node e, right node e+1; node 0 (the root) is clamped */
+    dv[0] = e == 0 ? -1 : 2 * (e - 1);
+    dv[1] = e == 0 ? -1 : 2 * (e - 1) + 1;
+    dv[2] = 2 * e;
+    dv[3] = 2 * e + 1;
+    du[0] = e == 0 ? -1 : e - 1;
+    du[1] = e;
+}
+
+void rb_fe_destroy(rb_fe *fe)
+{
+    if (!fe) return;
+    rb_band_destroy(fe->Mv);
+    rb_band_destroy(fe->Kv);
+    rb_band_destroy(fe->Kv2);
+    rb_band_destroy(fe->Mu);
+    rb_band_destroy(fe->Ku);
+    free(fe->Ku2);
+    free(fe->Cv);
+    free(fe);
+}
+
+rb_status rb_fe_create(const rb_params *p, rb_fe **out, rb_error *err)
+{
+    *out = NULL;
+    rb_status st = rb_params_check(p, err);
+    if (st != RB_OK) return st;
+
+    rb_fe *fe = calloc(1, sizeof *fe);
+    if (!fe) return rb_error_set(err, RB_ERR_NOMEM, "out of memory assembling %d elements", p->elements);
+    const int n = p->elements;
+    fe->n = n;
+    fe->nv = 2 * n;
+    fe->nu = n;
+    fe->L = p->beam.length;
+    fe->R = p->hub.radius;
+    fe->l = fe->L / n;
+    fe->rhoA = p->beam.density * p->beam.area;
+    fe->EA = p->beam.youngs_modulus * p->beam.area;
+    fe->EI = p->beam.youngs_modulus * p->beam.second_moment;
+    fe->Ih = p->hub.inertia;
+    fe->Mv = rb_band_create(fe->nv, 3);
+    fe->Kv = rb_band_create(fe->nv, 3);
+    fe->Kv2 = rb_band_create(fe->nv, 3);
+    fe->Mu = rb_band_create(fe->nu, 1);
+    fe->Ku = rb_band_create(fe->nu, 1);
+    fe->Ku2 = calloc((size_t)fe->nu, sizeof *fe->Ku2);
+    fe->Cv = calloc((size_t)fe->nv, sizeof *fe->Cv);
+    if (!fe->Mv || !fe->Kv || !fe->Kv2 || !fe->Mu || !fe->Ku || !fe->Ku2 || !fe->Cv) {
+        rb_fe_destroy(fe);
+        return rb_error_set(err, RB_ERR_NOMEM, "out of memory assembling %d elements", n);
+    }
+
+    const double l = fe->l;
+    double mv[16], kv[16], kv2[16], mu[4], ku[4], fu[2], cv[4];
+    rb_elem_mass_transverse(fe->rhoA, l, mv);
+    rb_elem_stiffness_transverse(fe->EI, l, kv);
+    rb_elem_mass_axial(fe->rhoA, l, mu);
+    rb_elem_stiffness_axial(fe->EA, l, ku);
+    rb_elem_coriolis_coupling(fe->rhoA, l, fe->cuv);
+    fe->Ib = 0.0;
+    for (int e = 0; e < n; e++) {
+        const double x0 = e * l;
+        int dv[4], du[2];
+        rb_fe_element_dofs(e, dv, du);
+        rb_elem_geometric_stiffness(fe->rhoA, fe->R, fe->L, x0, l, kv2);
+        rb_elem_centrifugal_load(fe->rhoA, fe->R, x0, l, fu);
+        rb_elem_hub_coupling(fe->rhoA, fe->R, x0, l, cv);
+        rb_band_scatter(fe->Mv, 4, dv, mv);
+        rb_band_scatter(fe->Kv, 4, dv, kv);
+        rb_band_scatter(fe->Kv2, 4, dv, kv2);
+        rb_band_scatter(fe->Mu, 2, du, mu);
+        rb_band_scatter(fe->Ku, 2, du, ku);
+        for (int a = 0; a < 2; a++)
+            if (du[a] >= 0) fe->Ku2[du[a]] += fu[a];
+        for (int a = 0; a < 4; a++)
+            if (dv[a] >= 0) fe->Cv[dv[a]] += cv[a];
+        fe->Ib += rb_elem_hub_inertia(fe->rhoA, fe->R, x0, l);
+    }
+    *out = fe;
+    return RB_OK;
+}
+
+void rb_fe_cuv_apply(const rb_fe *fe, const double *v, double *out_u)
+{
+    for (int i = 0; i < fe->nu; i++) out_u[i] = 0.0;
+    for (int e = 0; e < fe->n; e++) {
+        int dv[4], du[2];
+        rb_fe_element_dofs(e, dv, du);
+        for (int a = 0; a < 2; a++) {
+            if (du[a] < 0) continue;
+            double s = 0.0;
+            for (int b = 0; b < 4; b++)
+                if (dv[b] >= 0) s += fe->cuv[4 * a + b] * v[dv[b]];
+            out_u[du[a]] += s;
+        }
+    }
+}
+
+void rb_fe_cvu_apply(const rb_fe *fe, const double *u, double *out_v)
+{
+    for (int i = 0; i < fe->nv; i++) out_v[i] = 0.0;
+    for (int e = 0; e < fe->n; e++) {
+        int dv[4], du[2];
+        rb_fe_element_dofs(e, dv, du);
+        for (int b = 0; b < 4; b++) {
+            if (dv[b] < 0) continue;
+            double s = 0.0;
+            for (int a = 0; a < 2; a++)
+                if (du[a] >= 0) s += fe->cuv[4 * a + b] * u[du[a]];
+            out_v[dv[b]] += s;
+        }
+    }
+}

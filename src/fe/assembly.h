@@ -1,0 +1,50 @@
+/*
+ * Global finite-element model of the hub-beam system (Section 3): n equal elements, root
+ * clamped to the hub (u = v = v' = 0 at x = 0, Eq. 11), so node 0 carries no DOF.
+ *
+ * DOF numbering (0-based), node k = 1..n at x = k*l:
+ *   transverse vector v:  v[2(k-1)] = v_k, v[2(k-1)+1] = theta_k        (nv = 2n, kd = 3)
+ *   axial vector u:       u[k-1]    = u_k                                (nu = n,  kd = 1)
+ *
+ * Global matrices (capital letters in the paper):
+ *   Mv (= K_v1), Kv, Kv2   transverse mass, bending and centrifugal stiffness (band)
+ *   Mu (= K_u1), Ku        axial mass and stiffness (band)
+ *   Ku2                    axial centrifugal load vector (Eq. 30 assembled)
+ *   Cv                     hub coupling row (Eq. 34 assembled)
+ *   Ib                     beam inertia about the hub axis (Eq. 35 summed)
+ *   C_uv                   Coriolis coupling (nu x nv); every element has the same 2x4 block,
+ *                          so it is kept as that block and applied element by element.
+ */
+#ifndef RB_FE_ASSEMBLY_H
+#define RB_FE_ASSEMBLY_H
+
+#include "linalg/band.h"
+#include "rotbeam.h"
+
+typedef struct rb_fe {
+    int n;        /**< elements */
+    int nv, nu;   /**< transverse and axial DOF counts */
+    double l;     /**< element length */
+    double L, R;  /**< beam length, hub radius */
+    double rhoA, EA, EI, Ih;
+    rb_band *Mv, *Kv, *Kv2;
+    rb_band *Mu, *Ku;
+    double *Ku2;  /**< nu */
+    double *Cv;   /**< nv */
+    double cuv[8]; /**< element c_uv, 2x4 row-major (identical for all elements) */
+    double Ib;
+} rb_fe;
+
+/** Assembles everything for the parameters (which must already be checked). */
+rb_status rb_fe_create(const rb_params *p, rb_fe **out, rb_error *err);
+void rb_fe_destroy(rb_fe *fe);
+
+/** Global DOF indices of element e (0-based): transverse dv[4], axial du[2]; -1 = clamped. */
+void rb_fe_element_dofs(int e, int dv[4], int du[2]);
+
+/** out_u = C_uv v  (length nu). */
+void rb_fe_cuv_apply(const rb_fe *fe, const double *v, double *out_u);
+/** out_v = C_vu u = C_uv^T u  (length nv). */
+void rb_fe_cvu_apply(const rb_fe *fe, const double *u, double *out_v);
+
+#endif

@@ -1,0 +1,21 @@
+/* Consistent mass matrices, Eqs. 24-25 (and k_u1, k_v1 of Eqs. 28-29, which are the same). */
+#include "fe/element.h"
+
+void rb_elem_mass_axial(double rhoA, double l, double m[4])
+{
+    const double c = rhoA * l / 6.0;
+    m[0] = 2.0 * c;
+    m[1] = c;
+    m[2] = c;
+    m[3] = 2.0 * c;
+}
+
+void rb_elem_mass_transverse(double rhoA, double l, double m[16])
+{
+    const double c = rhoA * l / 420.0;
+    const double t[16] = {156.0,     22.0 * l,      54.0,      -13.0 * l,
+                          22.0 * l,  4.0 * l * l,   13.0 * l,  -3.0 * l * l,
+                          54.0,      13.0 * l,      156.0,     -22.0 * l,
+                          -13.0 * l, -3.0 * l * l,  -22.0 * l, 4.0 * l * l};
+    for (int i = 0; i < 16; i++) m[i] = c * t[i];
+}

@@ -1,0 +1,121 @@
+/* Symmetric band storage and the few operations the FE code needs. */
+#include "linalg/band.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+static inline size_t idx(const rb_band *b, int i, int j) /* requires i <= j */
+{
+    return (size_t)(b->kd + i - j) + (size_t)j * (size_t)(b->kd + 1);
+}
+
+rb_band *rb_band_create(int n, int kd)
+{
+    if (n <= 0 || kd < 0) return NULL;
+    rb_band *b = malloc(sizeof *b);
+    if (!b) return NULL;
+    b->n = n;
+    b->kd = kd;
+    b->ab = calloc((size_t)(kd + 1) * (size_t)n, sizeof *b->ab);
+    if (!b->ab) {
+        free(b);
+        return NULL;
+    }
+    return b;
+}
+
+void rb_band_destroy(rb_band *b)
+{
+    if (!b) return;
+    free(b->ab);
+    free(b);
+}
+
+rb_band *rb_band_clone(const rb_band *src)
+{
+    rb_band *b = rb_band_create(src->n, src->kd);
+    if (b) memcpy(b->ab, src->ab, (size_t)(src->kd + 1) * (size_t)src->n * sizeof *b->ab);
+    return b;
+}
+
+double rb_band_get(const rb_band *b, int i, int j)
+{
+    if (i > j) {
+        int t = i;
+        i = j;
+        j = t;
+    }
+    if (j - i > b->kd) return 0.0;
+    return b->ab[idx(b, i, j)];
+}
+
+void rb_band_add(rb_band *b, int i, int j, double v)
+{
+    if (i > j) {
+        int t = i;
+        i = j;
+        j = t;
+    }
+    b->ab[idx(b, i, j)] += v;
+}
+
+void rb_band_combine(rb_band *dst, double a, const rb_band *A, double c, const rb_band *B)
+{
+    const size_t len = (size_t)(dst->kd + 1) * (size_t)dst->n;
+    for (size_t k = 0; k < len; k++) dst->ab[k] = a * A->ab[k] + c * B->ab[k];
+}
+
+void rb_band_matvec(const rb_band *b, const double *x, double *y)
+{
+    const int n = b->n, kd = b->kd;
+    for (int i = 0; i < n; i++) y[i] = 0.0;
+    for (int j = 0; j < n; j++) {
+        const int i0 = j - kd > 0 ? j - kd : 0;
+        for (int i = i0; i <= j; i++) {
+            const double a = b->ab[idx(b, i, j)];
+            y[i] += a * x[j];
+            if (i != j) y[j] += a * x[i];
+        }
+    }
+}
+
+double rb_band_dot(const rb_band *b, const double *x, const double *y)
+{
+    const int n = b->n, kd = b->kd;
+    double s = 0.0;
+    for (int j = 0; j < n; j++) {
+        const int i0 = j - kd > 0 ? j - kd : 0;
+        for (int i = i0; i <= j; i++) {
+            const double a = b->ab[idx(b, i, j)];
+            s += a * x[i] * y[j];
+            if (i != j) s += a * x[j] * y[i];
+        }
+    }
+    return s;
+}
+
+void rb_band_scatter(rb_band *b, int nd, const int *dof, const double *ke)
+{
+    for (int a = 0; a < nd; a++) {
+        if (dof[a] < 0) continue;
+        for (int c = 0; c < nd; c++) {
+            if (dof[c] < dof[a]) continue; /* upper triangle only, each pair once */
+            b->ab[idx(b, dof[a], dof[c])] += ke[nd * a + c];
+        }
+    }
+}
+
+void rb_band_to_general(const rb_band *A, double sigma, const rb_band *B, double *gb)
+{
+    const int n = A->n, kd = A->kd, ldgb = 3 * kd + 1;
+    memset(gb, 0, (size_t)ldgb * (size_t)n * sizeof *gb);
+    for (int j = 0; j < n; j++) {
+        const int i0 = j - kd > 0 ? j - kd : 0;
+        for (int i = i0; i <= j; i++) {
+            const double v = A->ab[idx(A, i, j)] - (B ? sigma * B->ab[idx(B, i, j)] : 0.0);
+            /* general band: G(i,j) at gb[(kl + ku + i - j) + j*ldgb] with kl = ku = kd */
+            gb[(size_t)(2 * kd + i - j) + (size_t)j * ldgb] = v;
+            gb[(size_t)(2 * kd + j - i) + (size_t)i * ldgb] = v;
+        }
+    }
+}

@@ -1,0 +1,182 @@
+/*
+ * The modal plan: assemble once (rb_modal_create), solve for many speeds (rb_modal_solve).
+ * Dispatch:
+ *   simplified + clamped  -> banded generalized eigenproblem (band_eigen.c)
+ *   simplified + free hub -> secular equation on the band (free_hub.c)
+ *   full (any hub)        -> gyroscopic eigenproblem (gyroscopic.c)
+ * Shape layout: [u (full model only, n)] [v, theta (2n)] [hub angle (free hub only)].
+ */
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "modal/modal_internal.h"
+
+struct rb_modal {
+    rb_params p;
+    rb_modal_options o;
+    rb_fe *fe;
+    rb_band *Kw;     /* speed-dependent transverse stiffness (work) */
+    int size;        /* shape size */
+    double *rwork;   /* real shapes work for the simplified clamped solver */
+};
+
+void rb_modal_options_default(rb_modal_options *o)
+{
+    o->hub = RB_HUB_CLAMPED;
+    o->plane = RB_PLANE_INPLANE;
+    o->model = RB_MODAL_SIMPLIFIED;
+    o->count = 5;
+}
+
+static rb_status check_options(const rb_modal_options *o, rb_error *err)
+{
+    if (o->hub != RB_HUB_CLAMPED && o->hub != RB_HUB_FREE)
+        return rb_error_set(err, RB_ERR_INVALID, "hub condition must be clamped or free");
+    if (o->plane != RB_PLANE_INPLANE && o->plane != RB_PLANE_FLAPWISE)
+        return rb_error_set(err, RB_ERR_INVALID, "plane must be inplane or flapwise");
+    if (o->model != RB_MODAL_SIMPLIFIED && o->model != RB_MODAL_FULL)
+        return rb_error_set(err, RB_ERR_INVALID, "modal model must be simplified or full");
+    if (o->hub == RB_HUB_FREE && o->plane == RB_PLANE_FLAPWISE)
+        return rb_error_set(err, RB_ERR_UNSUPPORTED,
+                            "a free hub turns in the plane of rotation: it does not couple with "
+                            "flapwise bending (use --plane inplane or --hub clamped)");
+    if (o->count < 1) return rb_error_set(err, RB_ERR_RANGE, "mode count %d: accepted >= 1", o->count);
+    return RB_OK;
+}
+
+int rb_modal_max_modes(const rb_modal *m)
+{
+    return m->o.model == RB_MODAL_FULL ? m->fe->nu + m->fe->nv : m->fe->nv;
+}
+
+rb_status rb_modal_create(const rb_params *p, const rb_modal_options *o, rb_modal **out, rb_error *err)
+{
+    *out = NULL;
+    rb_status st = check_options(o, err);
+    if (st != RB_OK) return st;
+    rb_modal *m = calloc(1, sizeof *m);
+    if (!m) return rb_error_set(err, RB_ERR_NOMEM, "out of memory");
+    m->p = *p;
+    m->o = *o;
+    st = rb_fe_create(p, &m->fe, err);
+    if (st != RB_OK) {
+        free(m);
+        return st;
+    }
+    m->size = m->fe->nv + (o->model == RB_MODAL_FULL ? m->fe->nu : 0) + (o->hub == RB_HUB_FREE ? 1 : 0);
+    if (o->count > rb_modal_max_modes(m)) {
+        st = rb_error_set(err, RB_ERR_RANGE, "%d modes requested but a mesh of %d elements has only %d",
+                          o->count, p->elements, rb_modal_max_modes(m));
+        rb_modal_destroy(m);
+        return st;
+    }
+    m->Kw = rb_band_create(m->fe->nv, m->fe->Kv->kd);
+    if (!m->Kw) {
+        rb_modal_destroy(m);
+        return rb_error_set(err, RB_ERR_NOMEM, "out of memory");
+    }
+    *out = m;
+    return RB_OK;
+}
+
+void rb_modal_destroy(rb_modal *m)
+{
+    if (!m) return;
+    rb_fe_destroy(m->fe);
+    rb_band_destroy(m->Kw);
+    free(m->rwork);
+    free(m);
+}
+
+int rb_modal_shape_size(const rb_modal *m) { return m->size; }
+
+rb_status rb_modal_solve_complex(rb_modal *m, double speed, int count, double *omega,
+                                 double *axial, double complex *shapes, rb_error *err)
+{
+    if (!isfinite(speed) || speed < 0)
+        return rb_error_set(err, RB_ERR_RANGE, "hub speed %g rad/s: accepted finite >= 0", speed);
+    if (count < 1 || count > rb_modal_max_modes(m))
+        return rb_error_set(err, RB_ERR_RANGE, "%d modes requested, at most %d", count, rb_modal_max_modes(m));
+    const rb_fe *fe = m->fe;
+    if (m->o.model == RB_MODAL_FULL)
+        return rb_modal_gyroscopic(fe, m->o.hub, m->o.plane, speed, count, omega, axial, shapes, err);
+
+    rb_modal_speed_stiffness(fe, m->o.plane, speed, m->Kw);
+    if (axial)
+        for (int k = 0; k < count; k++) axial[k] = 0.0;
+    if (m->o.hub == RB_HUB_FREE) return rb_modal_free_hub(fe, m->Kw, count, omega, shapes, err);
+
+    double *vec = NULL;
+    if (shapes) {
+        vec = malloc((size_t)count * (size_t)fe->nv * sizeof *vec);
+        if (!vec) return rb_error_set(err, RB_ERR_NOMEM, "out of memory");
+    }
+    rb_status st = rb_band_eigen_lowest(m->Kw, fe->Mv, count, omega, vec, err);
+    if (st == RB_OK) {
+        for (int k = 0; k < count; k++) {
+            if (!(omega[k] > 0.0)) {
+                st = rb_error_set(err, RB_ERR_RANGE,
+                                  "eigenvalue %d is %g at %g rad/s: the stiffness is not positive definite "
+                                  "(the linearised system is unstable)",
+                                  k + 1, omega[k], speed);
+                break;
+            }
+            omega[k] = sqrt(omega[k]);
+        }
+        if (shapes && st == RB_OK)
+            for (size_t i = 0; i < (size_t)count * fe->nv; i++) shapes[i] = vec[i];
+    }
+    free(vec);
+    return st;
+}
+
+rb_status rb_modal_solve(rb_modal *m, double speed, double *omega, double *axial_fraction,
+                         double *shapes, rb_error *err)
+{
+    const int count = m->o.count;
+    double complex *cs = NULL;
+    if (shapes) {
+        cs = malloc((size_t)count * (size_t)m->size * sizeof *cs);
+        if (!cs) return rb_error_set(err, RB_ERR_NOMEM, "out of memory");
+    }
+    rb_status st = rb_modal_solve_complex(m, speed, count, omega, axial_fraction, cs, err);
+    if (st == RB_OK && shapes)
+        for (size_t i = 0; i < (size_t)count * m->size; i++) shapes[i] = creal(cs[i]);
+    free(cs);
+    return st;
+}
+
+/* Metric blockdiag(Mu, Mv, J): a positive definite weight for comparing shapes. */
+static double complex metric_dot(const rb_modal *m, const double complex *a, const double complex *b)
+{
+    const rb_fe *fe = m->fe;
+    int off = 0;
+    double complex s = 0.0;
+    const rb_band *blocks[2] = {m->o.model == RB_MODAL_FULL ? fe->Mu : NULL, fe->Mv};
+    for (int k = 0; k < 2; k++) {
+        const rb_band *B = blocks[k];
+        if (!B) continue;
+        for (int j = 0; j < B->n; j++) {
+            const int i0 = j - B->kd > 0 ? j - B->kd : 0;
+            for (int i = i0; i <= j; i++) {
+                const double v = rb_band_get(B, i, j);
+                s += conj(a[off + i]) * v * b[off + j];
+                if (i != j) s += conj(a[off + j]) * v * b[off + i];
+            }
+        }
+        off += B->n;
+    }
+    if (m->o.hub == RB_HUB_FREE) s += conj(a[off]) * (fe->Ih + fe->Ib) * b[off];
+    return s;
+}
+
+double rb_modal_mac(const rb_modal *m, const double complex *a, const double complex *b)
+{
+    const double complex ab = metric_dot(m, a, b);
+    const double aa = creal(metric_dot(m, a, a)), bb = creal(metric_dot(m, b, b));
+    if (!(aa > 0.0) || !(bb > 0.0)) return 0.0;
+    return creal(ab * conj(ab)) / (aa * bb);
+}
