@@ -70,6 +70,60 @@ static rb_status inverse_iteration(const rb_band *K, const rb_band *M, double la
     return RB_OK;
 }
 
+/*
+ * dsbgvx is backward stable relative to the largest eigenvalue, so the lowest ones carry an
+ * absolute error ~ eps * lambda_max (it grows like n^4 for a beam). Each pair is therefore
+ * refined: shifted inverse iteration gives the vector, then two steps of unshifted inverse
+ * iteration with the Cholesky factor of K and the inverse Rayleigh quotient
+ * lambda = x^T M x / x^T M K^{-1} M x, whose error is relative to lambda itself.
+ * When K is not positive definite the dsbgvx eigenvalues are kept.
+ */
+static rb_status refine_pairs(const rb_band *K, const rb_band *M, int count, double *lambda,
+                              double *vecs_out, double *tmp, rb_error *err)
+{
+    const int n = K->n, kd = K->kd;
+    rb_status st = RB_OK;
+    double *vecs = vecs_out ? vecs_out : malloc((size_t)count * (size_t)n * sizeof *vecs);
+    double *gb = malloc((size_t)(3 * kd + 1) * (size_t)n * sizeof *gb);
+    double *y = malloc((size_t)n * sizeof *y);
+    lapack_int *ipiv = malloc((size_t)n * sizeof *ipiv);
+    rb_band *C = rb_band_clone(K);
+    if (!vecs || !gb || !y || !ipiv || !C) {
+        st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (eigenvectors, order %d)", n);
+        goto done;
+    }
+    const int spd = LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'U', n, kd, C->ab, kd + 1) == 0;
+    int c0 = 0; /* first index of the current cluster of close eigenvalues */
+    for (int k = 0; k < count && st == RB_OK; k++) {
+        if (k > 0 && fabs(lambda[k] - lambda[k - 1]) > 1e-8 * fmax(fabs(lambda[k]), 1e-300)) c0 = k;
+        double *x = vecs + (size_t)k * n;
+        st = inverse_iteration(K, M, lambda[k], x, vecs + (size_t)c0 * n, k - c0, gb, ipiv, tmp, err);
+        for (int it = 0; spd && st == RB_OK && it < 2; it++) {
+            rb_band_matvec(M, x, tmp);
+            memcpy(y, tmp, (size_t)n * sizeof *y);
+            if (LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'U', n, kd, 1, C->ab, kd + 1, y, n) != 0) break;
+            double xmx = 0.0;
+            for (int i = 0; i < n; i++) xmx += x[i] * tmp[i];
+            const double xmy = rb_band_dot(M, x, y);
+            if (xmy > 0.0) lambda[k] = xmx / xmy;
+            memcpy(x, y, (size_t)n * sizeof *x);
+            m_orthonormalise(M, x, vecs + (size_t)c0 * n, k - c0, tmp);
+        }
+        int imax = 0;
+        for (int i = 1; i < n; i++)
+            if (fabs(x[i]) > fabs(x[imax])) imax = i;
+        if (x[imax] < 0)
+            for (int i = 0; i < n; i++) x[i] = -x[i];
+    }
+done:
+    if (vecs != vecs_out) free(vecs);
+    free(gb);
+    free(y);
+    free(ipiv);
+    rb_band_destroy(C);
+    return st;
+}
+
 rb_status rb_band_eigen_lowest(const rb_band *K, const rb_band *M, int count, double *lambda,
                                double *vecs, rb_error *err)
 {
@@ -99,24 +153,7 @@ rb_status rb_band_eigen_lowest(const rb_band *K, const rb_band *M, int count, do
         goto done;
     }
     memcpy(lambda, w, (size_t)count * sizeof *lambda);
-    if (vecs) {
-        double *gb = malloc((size_t)(3 * kd + 1) * (size_t)n * sizeof *gb);
-        lapack_int *ipiv = malloc((size_t)n * sizeof *ipiv);
-        if (!gb || !ipiv) {
-            free(gb);
-            free(ipiv);
-            st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (inverse iteration, order %d)", n);
-            goto done;
-        }
-        int c0 = 0; /* first index of the current cluster of close eigenvalues */
-        for (int k = 0; k < count && st == RB_OK; k++) {
-            if (k > 0 && fabs(lambda[k] - lambda[k - 1]) > 1e-8 * fmax(fabs(lambda[k]), 1e-300)) c0 = k;
-            st = inverse_iteration(K, M, lambda[k], vecs + (size_t)k * n, vecs + (size_t)c0 * n, k - c0,
-                                   gb, ipiv, w, err);
-        }
-        free(gb);
-        free(ipiv);
-    }
+    st = refine_pairs(K, M, count, lambda, vecs, w, err);
 done:
     rb_band_destroy(ab);
     rb_band_destroy(bb);
