@@ -1,9 +1,12 @@
 /*
  * Lowest eigenpairs of a symmetric banded generalized problem K phi = lambda M phi.
- * Eigenvalues: LAPACK dsbgvx (split Cholesky reduction, band tridiagonalisation, bisection
- * for the selected indices). Eigenvectors: inverse iteration with the band LU of K - lambda M,
- * M-orthogonalised inside clusters. Memory and time are O(n) for a fixed band width.
+ * Main path (K positive definite): subspace iteration with the band Cholesky factor of K,
+ * warm-started from the previous solve in a sweep; O(n) time and memory.
+ * Fallback (K indefinite, e.g. the unstiffened linear model past its critical speed):
+ * LAPACK dsbgvx eigenvalues (O(n) memory, O(n^2) time), then inverse iteration with the
+ * band LU of K - lambda M for the vectors, M-orthogonalised inside clusters.
  */
+#include <cblas.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
@@ -124,13 +127,122 @@ done:
     return st;
 }
 
+/*
+ * Subspace iteration (Bathe) with the band Cholesky factor of K: Y = K^{-1} M X, then
+ * Rayleigh-Ritz on span(Y) with the reduced matrices Y^T M X (= Y^T K Y, without forming K Y)
+ * and Y^T M Y. Every step is O(n p) for p trial vectors, so the cost grows linearly with the
+ * number of elements (LAPACK's band tridiagonalisation inside dsbgvx is O(n^2)). The Ritz
+ * values come out with errors relative to themselves, not to the largest eigenvalue.
+ * Returns RB_ERR_RANGE when K is not positive definite (the caller falls back to dsbgvx).
+ */
+static rb_status subspace_lowest(const rb_band *K, const rb_band *M, int count, double *lambda,
+                                 double *vecs_out, rb_subspace *warm, rb_error *err)
+{
+    const int n = K->n, kd = K->kd;
+    int p = 2 * count > count + 8 ? 2 * count : count + 8;
+    if (p > n) p = n;
+    const int reuse = warm && warm->X && warm->n == n && warm->p == p;
+    rb_status st = RB_OK;
+    rb_band *C = rb_band_clone(K);
+    double *X = malloc((size_t)n * p * sizeof *X), *Y = malloc((size_t)n * p * sizeof *Y);
+    double *MX = malloc((size_t)n * p * sizeof *MX);
+    double *A = malloc((size_t)p * p * sizeof *A), *B = malloc((size_t)p * p * sizeof *B);
+    double *th = malloc((size_t)p * sizeof *th), *old = malloc((size_t)p * sizeof *old);
+    if (!C || !X || !Y || !MX || !A || !B || !th || !old) {
+        st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (subspace iteration, order %d)", n);
+        goto done;
+    }
+    if (LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'U', n, kd, C->ab, kd + 1) != 0) {
+        st = RB_ERR_RANGE; /* not positive definite: no message, the caller falls back */
+        goto done;
+    }
+    if (reuse) /* warm start: the Ritz vectors of the previous solve (e.g. the previous speed) */
+        memcpy(X, warm->X, (size_t)n * p * sizeof *X);
+    else /* smooth, linearly independent deterministic start vectors */
+        for (int j = 0; j < p; j++)
+            for (int i = 0; i < n; i++)
+                X[(size_t)j * n + i] = sin((j + 0.5) * M_PI * (i + 1.0) / n) + 1e-3 * cos(1.7 * i * (j + 1) + j);
+    for (int k = 0; k < p; k++) old[k] = 0.0;
+    int converged = 0;
+    double prev_worst = 1.0;
+    for (int it = 0; it < 300 && !converged; it++) {
+        for (int j = 0; j < p; j++) {
+            rb_band_matvec(M, X + (size_t)j * n, MX + (size_t)j * n);
+            memcpy(Y + (size_t)j * n, MX + (size_t)j * n, (size_t)n * sizeof *Y);
+        }
+        if (LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'U', n, kd, p, C->ab, kd + 1, Y, n) != 0) {
+            st = rb_error_set(err, RB_ERR_LAPACK, "dpbtrs failed in subspace iteration");
+            goto done;
+        }
+        /* A = Y^T M X (= Y^T K Y), B = Y^T M Y (X is reused to hold M Y) */
+        for (int j = 0; j < p; j++) rb_band_matvec(M, Y + (size_t)j * n, X + (size_t)j * n);
+        cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, p, p, n, 1.0, Y, n, MX, n, 0.0, A, p);
+        cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, p, p, n, 1.0, Y, n, X, n, 0.0, B, p);
+        /* symmetrise A (Y^T M X is symmetric only in exact arithmetic) */
+        for (int a = 0; a < p; a++)
+            for (int b = a + 1; b < p; b++) {
+                const double m = 0.5 * (A[(size_t)a * p + b] + A[(size_t)b * p + a]);
+                A[(size_t)a * p + b] = A[(size_t)b * p + a] = m;
+            }
+        if (LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'V', 'U', p, A, p, B, p, th) != 0) {
+            st = rb_error_set(err, RB_ERR_LAPACK, "Rayleigh-Ritz step failed (dsygv)");
+            goto done;
+        }
+        /* X = Y Q (Ritz vectors, M-orthonormal) */
+        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, p, p, 1.0, Y, n, A, p, 0.0, X, n);
+        double worst = 0.0;
+        for (int k = 0; k < count; k++) worst = fmax(worst, fabs(th[k] - old[k]) / fabs(th[k]));
+        /* converged, or stagnating at the round-off floor of the assembled matrices */
+        converged = it > 0 && (worst < 1e-13 || (it > 2 && worst < 1e-9 && worst >= 0.5 * prev_worst));
+        prev_worst = worst;
+        memcpy(old, th, (size_t)p * sizeof *old);
+    }
+    if (!converged) {
+        st = rb_error_set(err, RB_ERR_NOCONV, "subspace iteration did not converge for %d modes", count);
+        goto done;
+    }
+    memcpy(lambda, th, (size_t)count * sizeof *lambda);
+    if (warm) {
+        if (!reuse) {
+            free(warm->X);
+            warm->X = malloc((size_t)n * p * sizeof *warm->X);
+            warm->n = warm->X ? n : 0;
+            warm->p = warm->X ? p : 0;
+        }
+        if (warm->X) memcpy(warm->X, X, (size_t)n * p * sizeof *X);
+    }
+    if (vecs_out) {
+        memcpy(vecs_out, X, (size_t)count * n * sizeof *X);
+        for (int k = 0; k < count; k++) {
+            double *x = vecs_out + (size_t)k * n;
+            int imax = 0;
+            for (int i = 1; i < n; i++)
+                if (fabs(x[i]) > fabs(x[imax])) imax = i;
+            if (x[imax] < 0)
+                for (int i = 0; i < n; i++) x[i] = -x[i];
+        }
+    }
+done:
+    rb_band_destroy(C);
+    free(X);
+    free(Y);
+    free(MX);
+    free(A);
+    free(B);
+    free(th);
+    free(old);
+    return st;
+}
+
 rb_status rb_band_eigen_lowest(const rb_band *K, const rb_band *M, int count, double *lambda,
-                               double *vecs, rb_error *err)
+                               double *vecs, rb_subspace *warm, rb_error *err)
 {
     const int n = K->n, kd = K->kd;
     if (count < 1 || count > n)
         return rb_error_set(err, RB_ERR_RANGE, "%d modes requested, the model has %d DOFs", count, n);
-    rb_status st = RB_OK;
+    rb_status st = subspace_lowest(K, M, count, lambda, vecs, warm, err);
+    if (st != RB_ERR_RANGE) return st; /* done, or a real failure */
+    st = RB_OK; /* K indefinite: band reduction (dsbgvx) and refinement */
     rb_band *ab = rb_band_clone(K), *bb = rb_band_clone(M);
     double *w = malloc((size_t)n * sizeof *w);
     lapack_int *ifail = malloc((size_t)n * sizeof *ifail);
@@ -160,6 +272,14 @@ done:
     free(w);
     free(ifail);
     return st;
+}
+
+void rb_subspace_free(rb_subspace *w)
+{
+    if (!w) return;
+    free(w->X);
+    w->X = NULL;
+    w->n = w->p = 0;
 }
 
 void rb_modal_speed_stiffness(const rb_fe *fe, rb_plane plane, double speed, rb_band *out)

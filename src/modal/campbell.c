@@ -60,12 +60,23 @@ static int by_mac_desc(const void *a, const void *b)
 /* Assigns branch numbers of the current modes from the previous ones. */
 static void track(const rb_modal *m, int nt, int size, const double complex *prev, const int *prev_branch,
                   const double complex *cur, int *branch, double *mac, int *ambiguous, int *next_branch,
-                  pair *pairs, double *macs)
+                  pair *pairs, double *macs, double complex *wcur, double *norms)
 {
+    /* MAC_ij = |a_i^H W b_j|^2 / (a_i^H W a_i)(b_j^H W b_j), with W b_j formed once */
+    for (int j = 0; j < nt; j++) {
+        rb_modal_metric_apply(m, cur + (size_t)j * size, wcur + (size_t)j * size);
+        norms[nt + j] = creal(rb_modal_dot(m, cur + (size_t)j * size, wcur + (size_t)j * size));
+    }
+    for (int i = 0; i < nt; i++) { /* W a_i, reusing the first slot of the previous shapes' norms */
+        rb_modal_metric_apply(m, prev + (size_t)i * size, wcur + (size_t)nt * size);
+        norms[i] = creal(rb_modal_dot(m, prev + (size_t)i * size, wcur + (size_t)nt * size));
+    }
     int np = 0;
     for (int i = 0; i < nt; i++)
         for (int j = 0; j < nt; j++) {
-            const double v = rb_modal_mac(m, prev + (size_t)i * size, cur + (size_t)j * size);
+            const double complex d = rb_modal_dot(m, prev + (size_t)i * size, wcur + (size_t)j * size);
+            const double den = norms[i] * norms[nt + j];
+            const double v = den > 0.0 ? creal(d * conj(d)) / den : 0.0;
             macs[i * nt + j] = v;
             pairs[np++] = (pair){v, i, j};
         }
@@ -117,9 +128,11 @@ rb_status rb_campbell_compute(const rb_params *p, const rb_modal_options *o, con
     double *mac = malloc((size_t)nt * sizeof *mac), *macs = malloc((size_t)nt * nt * sizeof *macs);
     int *amb = malloc((size_t)nt * sizeof *amb);
     pair *pairs = malloc((size_t)nt * nt * sizeof *pairs);
+    double complex *wcur = malloc((size_t)(nt + 1) * size * sizeof *wcur);
+    double *norms = malloc((size_t)2 * nt * sizeof *norms);
     if (c) c->pt = malloc((size_t)nspeeds * count * sizeof *c->pt);
     if (!c || !c->pt || !sh[0] || !sh[1] || !br[0] || !br[1] || !omega || !axial || !mac || !macs ||
-        !amb || !pairs) {
+        !amb || !pairs || !wcur || !norms) {
         st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (Campbell diagram, %d speeds)", nspeeds);
         goto done;
     }
@@ -137,7 +150,8 @@ rb_status rb_campbell_compute(const rb_params *p, const rb_modal_options *o, con
                 amb[j] = 0;
             }
         } else {
-            track(m, nt, size, sh[prv], br[prv], sh[cur], br[cur], mac, amb, &next_branch, pairs, macs);
+            track(m, nt, size, sh[prv], br[prv], sh[cur], br[cur], mac, amb, &next_branch, pairs, macs, wcur,
+                  norms);
         }
         for (int j = 0; j < count; j++) {
             rb_mode_point *q = &c->pt[(size_t)is * count + j];
@@ -166,6 +180,8 @@ done:
     free(macs);
     free(amb);
     free(pairs);
+    free(wcur);
+    free(norms);
     rb_modal_destroy(m);
     if (st != RB_OK) {
         rb_campbell_destroy(c);

@@ -114,7 +114,7 @@ static int bracket_high(secular *s, double lo, double top, double *hi, double *h
 }
 
 rb_status rb_modal_free_hub(const rb_fe *fe, const rb_band *Kw, int count, double *omega,
-                            double complex *shapes, rb_error *err)
+                            double complex *shapes, rb_subspace *warm, rb_error *err)
 {
     const int n = fe->nv;
     if (count < 1 || count > n)
@@ -131,7 +131,7 @@ rb_status rb_modal_free_hub(const rb_fe *fe, const rb_band *Kw, int count, doubl
         st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (free-hub modes, order %d)", n);
         goto done;
     }
-    st = rb_band_eigen_lowest(Kw, fe->Mv, nc, lam, cvec, err);
+    st = rb_band_eigen_lowest(Kw, fe->Mv, nc, lam, cvec, warm, err);
     if (st != RB_OK) goto done;
 
     for (int k = 0; k < count; k++) {

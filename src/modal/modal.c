@@ -20,7 +20,7 @@ struct rb_modal {
     rb_fe *fe;
     rb_band *Kw;     /* speed-dependent transverse stiffness (work) */
     int size;        /* shape size */
-    double *rwork;   /* real shapes work for the simplified clamped solver */
+    rb_subspace warm; /* trial vectors kept from one speed to the next */
 };
 
 void rb_modal_options_default(rb_modal_options *o)
@@ -87,7 +87,7 @@ void rb_modal_destroy(rb_modal *m)
     if (!m) return;
     rb_fe_destroy(m->fe);
     rb_band_destroy(m->Kw);
-    free(m->rwork);
+    rb_subspace_free(&m->warm);
     free(m);
 }
 
@@ -107,14 +107,14 @@ rb_status rb_modal_solve_complex(rb_modal *m, double speed, int count, double *o
     rb_modal_speed_stiffness(fe, m->o.plane, speed, m->Kw);
     if (axial)
         for (int k = 0; k < count; k++) axial[k] = 0.0;
-    if (m->o.hub == RB_HUB_FREE) return rb_modal_free_hub(fe, m->Kw, count, omega, shapes, err);
+    if (m->o.hub == RB_HUB_FREE) return rb_modal_free_hub(fe, m->Kw, count, omega, shapes, &m->warm, err);
 
     double *vec = NULL;
     if (shapes) {
         vec = malloc((size_t)count * (size_t)fe->nv * sizeof *vec);
         if (!vec) return rb_error_set(err, RB_ERR_NOMEM, "out of memory");
     }
-    rb_status st = rb_band_eigen_lowest(m->Kw, fe->Mv, count, omega, vec, err);
+    rb_status st = rb_band_eigen_lowest(m->Kw, fe->Mv, count, omega, vec, &m->warm, err);
     if (st == RB_OK) {
         for (int k = 0; k < count; k++) {
             if (!(omega[k] > 0.0)) {
@@ -149,34 +149,33 @@ rb_status rb_modal_solve(rb_modal *m, double speed, double *omega, double *axial
     return st;
 }
 
-/* Metric blockdiag(Mu, Mv, J): a positive definite weight for comparing shapes. */
-static double complex metric_dot(const rb_modal *m, const double complex *a, const double complex *b)
+/* out = W a with the metric W = blockdiag(Mu, Mv, J): a positive definite weight for shapes. */
+void rb_modal_metric_apply(const rb_modal *m, const double complex *a, double complex *out)
 {
     const rb_fe *fe = m->fe;
     int off = 0;
-    double complex s = 0.0;
     const rb_band *blocks[2] = {m->o.model == RB_MODAL_FULL ? fe->Mu : NULL, fe->Mv};
     for (int k = 0; k < 2; k++) {
         const rb_band *B = blocks[k];
         if (!B) continue;
+        const int kd = B->kd;
+        for (int i = 0; i < B->n; i++) out[off + i] = 0.0;
         for (int j = 0; j < B->n; j++) {
-            const int i0 = j - B->kd > 0 ? j - B->kd : 0;
+            const int i0 = j - kd > 0 ? j - kd : 0;
             for (int i = i0; i <= j; i++) {
-                const double v = rb_band_get(B, i, j);
-                s += conj(a[off + i]) * v * b[off + j];
-                if (i != j) s += conj(a[off + j]) * v * b[off + i];
+                const double v = B->ab[(size_t)(kd + i - j) + (size_t)j * (kd + 1)];
+                out[off + i] += v * a[off + j];
+                if (i != j) out[off + j] += v * a[off + i];
             }
         }
         off += B->n;
     }
-    if (m->o.hub == RB_HUB_FREE) s += conj(a[off]) * (fe->Ih + fe->Ib) * b[off];
-    return s;
+    if (m->o.hub == RB_HUB_FREE) out[off] = (fe->Ih + fe->Ib) * a[off];
 }
 
-double rb_modal_mac(const rb_modal *m, const double complex *a, const double complex *b)
+double complex rb_modal_dot(const rb_modal *m, const double complex *a, const double complex *b)
 {
-    const double complex ab = metric_dot(m, a, b);
-    const double aa = creal(metric_dot(m, a, a)), bb = creal(metric_dot(m, b, b));
-    if (!(aa > 0.0) || !(bb > 0.0)) return 0.0;
-    return creal(ab * conj(ab)) / (aa * bb);
+    double complex s = 0.0;
+    for (int i = 0; i < m->size; i++) s += conj(a[i]) * b[i];
+    return s;
 }

@@ -8,14 +8,20 @@
 #include "linalg/band.h"
 #include "rotbeam.h"
 
+/** Warm-start storage for the subspace iteration (n x p trial vectors), owned by a plan. */
+typedef struct rb_subspace {
+    int n, p;
+    double *X;
+} rb_subspace;
+void rb_subspace_free(rb_subspace *w);
+
 /**
  * Lowest `count` eigenpairs of K phi = lambda M phi for symmetric band K, M (M positive
- * definite): eigenvalues by LAPACK dsbgvx (no eigenvector matrix, O(n) memory), then each
- * eigenvector by inverse iteration with a band LU of K - lambda M (O(n) per mode).
- * vecs (count x n, column k at vecs + k*n, M-normalised) may be NULL.
+ * definite), see band_eigen.c. vecs (count x n, column k at vecs + k*n, M-normalised) and
+ * warm (reused trial vectors) may be NULL.
  */
 rb_status rb_band_eigen_lowest(const rb_band *K, const rb_band *M, int count, double *lambda,
-                               double *vecs, rb_error *err);
+                               double *vecs, rb_subspace *warm, rb_error *err);
 
 /** Transverse stiffness at speed W: Kv + W^2 (Kv2 - Mv) in-plane, Kv + W^2 Kv2 flapwise. */
 void rb_modal_speed_stiffness(const rb_fe *fe, rb_plane plane, double speed, rb_band *out);
@@ -26,7 +32,7 @@ void rb_modal_speed_stiffness(const rb_fe *fe, rb_plane plane, double speed, rb_
  * shapes (count x (nv+1), [v; alpha]) may be NULL.
  */
 rb_status rb_modal_free_hub(const rb_fe *fe, const rb_band *Kw, int count, double *omega,
-                            double complex *shapes, rb_error *err);
+                            double complex *shapes, rb_subspace *warm, rb_error *err);
 
 /**
  * Full model (axial + transverse, Coriolis coupling), clamped or free hub: dense gyroscopic
@@ -42,7 +48,9 @@ int rb_modal_max_modes(const rb_modal *m);
 /** Solves for `count` modes with complex shapes (rb_modal_shape_size entries each). */
 rb_status rb_modal_solve_complex(rb_modal *m, double speed, int count, double *omega,
                                  double *axial, double complex *shapes, rb_error *err);
-/** MAC of two shapes in the metric blockdiag(Mu, Mv, J) of the plan. */
-double rb_modal_mac(const rb_modal *m, const double complex *a, const double complex *b);
+/** out = W a, W = blockdiag(Mu, Mv, J): the metric in which shapes are compared (MAC). */
+void rb_modal_metric_apply(const rb_modal *m, const double complex *a, double complex *out);
+/** a^H b over the shape entries. */
+double complex rb_modal_dot(const rb_modal *m, const double complex *a, const double complex *b);
 
 #endif
