@@ -1,0 +1,58 @@
+/*
+ * cli.h — what every subcommand of the rotbeam tool shares: the command descriptor, the exit
+ * statuses and the few ways the tool talks to the user.
+ *
+ * Adding a command: write cli/cmd_NAME.c defining `const cli_command cli_cmd_NAME`, declare it
+ * below and add it to the table in cli/main.c.
+ */
+#ifndef ROTBEAM_CLI_H
+#define ROTBEAM_CLI_H
+
+#include <stdio.h>
+
+#include "rotbeam.h"
+
+#if defined(__GNUC__)
+#define CLI_PRINTF_LIKE(f, a) __attribute__((format(printf, f, a)))
+#else
+#define CLI_PRINTF_LIKE(f, a)
+#endif
+
+/* Exit statuses of the tool. */
+enum {
+    CLI_EXIT_OK = 0,
+    CLI_EXIT_FAILURE = 1, /**< the work failed: bad model, solver error, cannot write output */
+    CLI_EXIT_USAGE = 2    /**< the command line is wrong: unknown command/option, bad option value */
+};
+
+/** Runs a command; argv[0] is the command name. Returns the exit status. */
+typedef int (*cli_command_fn)(int argc, char **argv);
+
+typedef struct cli_command {
+    const char *name;    /**< "modes" */
+    cli_command_fn run;  /**< the implementation */
+    const char *summary; /**< one line for the command list */
+    const char *usage;   /**< the full help text printed by `rotbeam help NAME` */
+} cli_command;
+
+/* The commands (one file each). */
+extern const cli_command cli_cmd_modes;
+extern const cli_command cli_cmd_keys;
+extern const cli_command cli_cmd_version;
+
+/** Prints cmd->usage to `out`. */
+void cli_print_usage(const cli_command *cmd, FILE *out);
+
+/**
+ * A command-line mistake: prints "rotbeam CMD: <message>" and a hint to `rotbeam help CMD` on
+ * stderr; returns CLI_EXIT_USAGE. `command` may be NULL for mistakes before a command is known.
+ */
+int cli_usage_error(const char *command, const char *fmt, ...) CLI_PRINTF_LIKE(2, 3);
+
+/** A failure of the work: prints "rotbeam: <message>" on stderr; returns CLI_EXIT_FAILURE. */
+int cli_fail(const char *fmt, ...) CLI_PRINTF_LIKE(1, 2);
+
+/** A failure reported by the library: prints "rotbeam: <err->message>"; returns CLI_EXIT_FAILURE. */
+int cli_fail_lib(rb_status status, const rb_error *err);
+
+#endif

@@ -1,0 +1,591 @@
+/*
+ * Campbell diagrams with PLplot (see plot_campbell.h). All PLplot calls of the tool are here.
+ *
+ * PLplot pitfalls handled here: it prompts on stdin for a device when the requested driver is
+ * missing (so the driver list is checked with plgDevs first), its default background is black
+ * (set white), it may print to stdout/stderr (both are pointed at /dev/null while it runs), and
+ * on a fatal error it calls exit() (the exit handler reports the error and removes temporary
+ * files first).
+ */
+#include <fcntl.h>
+#include <math.h>
+#include <plplot.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "atomic_file.h"
+#include "plot_campbell.h"
+
+#define PAGE_WIDTH 1200 /* px (pngcairo); svg takes the same numbers */
+#define PAGE_HEIGHT 800
+#define CHAR_SCALE 0.9 /* of PLplot's default character height */
+/* The plot's viewport on the page (normalised); the legend goes in the right margin. */
+#define VP_X0 0.085
+#define VP_X1 0.77
+#define VP_Y0 0.09
+#define VP_Y1 0.92
+#define LEGEND_GAP 0.02 /* viewport widths between the plot and the legend */
+
+/* Markers on every point only up to this many speeds (beyond, they hide the lines), smaller
+ * above the first number. */
+#define SMALL_MARKERS_ABOVE_SPEEDS 60
+#define MARKERS_UP_TO_SPEEDS 150
+#define MARKER_SIZE 0.55 /* of the character height */
+/* Legend entries "branch k" at most; more branches get one summary entry. */
+#define LEGEND_BRANCHES 12
+
+#define MARKER "\xe2\x97\x8f"    /* U+25CF black circle */
+#define AMBIGUOUS "\xe2\x97\x87" /* U+25C7 white diamond */
+
+/* Colour map 0: fixed entries, then the branch palette (colour-blind friendly, Okabe & Ito
+ * plus a few, without grey: grey is for the reference lines). */
+enum { COL_BACKGROUND, COL_AXES, COL_REFERENCE, COL_GRID, COL_AMBIGUOUS, COL_FIRST_BRANCH };
+static const int palette[][3] = {
+    {255, 255, 255}, /* background */
+    {0, 0, 0},       /* axes, text */
+    {110, 110, 110}, /* omega = k Omega */
+    {228, 228, 228}, /* grid */
+    {0, 0, 0},       /* ambiguous markers */
+    {0, 114, 178},   /* branches: blue */
+    {213, 94, 0},    /* vermillion */
+    {0, 158, 115},   /* bluish green */
+    {204, 121, 167}, /* reddish purple */
+    {230, 159, 0},   /* orange */
+    {86, 180, 233},  /* sky blue */
+    {120, 60, 20},   /* brown */
+    {150, 40, 200},  /* violet */
+    {180, 180, 0},   /* olive */
+};
+#define N_COLOURS ((int)(sizeof palette / sizeof palette[0]))
+#define N_BRANCH_COLOURS (N_COLOURS - COL_FIRST_BRANCH)
+
+static int branch_colour(int branch)
+{
+    return COL_FIRST_BRANCH + (branch > 0 ? branch - 1 : 0) % N_BRANCH_COLOURS;
+}
+
+/* ---- keeping PLplot quiet --------------------------------------------------------------- */
+
+static int saved_stdout = -1, saved_stderr = -1;
+static char plplot_message[256];
+
+static void quiet_begin(void)
+{
+    int null_fd;
+    fflush(stdout);
+    fflush(stderr);
+    null_fd = open("/dev/null", O_WRONLY);
+    if (null_fd < 0)
+        return;
+    saved_stdout = dup(STDOUT_FILENO);
+    saved_stderr = dup(STDERR_FILENO);
+    if (saved_stdout >= 0)
+        dup2(null_fd, STDOUT_FILENO);
+    if (saved_stderr >= 0)
+        dup2(null_fd, STDERR_FILENO);
+    close(null_fd);
+}
+
+static void quiet_end(void)
+{
+    fflush(stdout);
+    fflush(stderr);
+    if (saved_stdout >= 0) {
+        dup2(saved_stdout, STDOUT_FILENO);
+        close(saved_stdout);
+        saved_stdout = -1;
+    }
+    if (saved_stderr >= 0) {
+        dup2(saved_stderr, STDERR_FILENO);
+        close(saved_stderr);
+        saved_stderr = -1;
+    }
+}
+
+/* PLplot warnings: keep the last one for the error message. */
+static void on_plplot_abort(const char *message)
+{
+    size_t n;
+    snprintf(plplot_message, sizeof plplot_message, "%s", message ? message : "");
+    n = strlen(plplot_message);
+    while (n && (plplot_message[n - 1] == '\n' || plplot_message[n - 1] == ' '))
+        plplot_message[--n] = '\0';
+}
+
+/* PLplot is about to exit(): say why on the real stderr and leave no temporary files. */
+static int on_plplot_exit(const char *message)
+{
+    int fd = saved_stderr >= 0 ? saved_stderr : STDERR_FILENO;
+    int n = message ? (int)strcspn(message, "\n") : 0;
+    dprintf(fd, "rotbeam: PLplot failed: %.*s\n", n, message ? message : "");
+    atomic_file_remove_all_temps();
+    return 1; /* exit status */
+}
+
+/* Around every use of PLplot: silence it and install the handlers; plend() before the end. */
+static void plplot_begin(void)
+{
+    quiet_begin();
+    plplot_message[0] = '\0';
+    plsexit(on_plplot_exit);
+    plsabort(on_plplot_abort);
+}
+
+static void plplot_end(void)
+{
+    plsexit(NULL);
+    plsabort(NULL);
+    quiet_end();
+}
+
+/* ---- drivers ---------------------------------------------------------------------------- */
+
+plot_format plot_format_of(const char *path)
+{
+    const char *dot = strrchr(path, '.');
+    const char *slash = strrchr(path, '/');
+    if (!dot || (slash && dot < slash) || dot == path || (slash && dot == slash + 1))
+        return PLOT_FORMAT_UNKNOWN;
+    if (strcasecmp(dot, ".png") == 0)
+        return PLOT_FORMAT_PNG;
+    if (strcasecmp(dot, ".svg") == 0)
+        return PLOT_FORMAT_SVG;
+    return PLOT_FORMAT_UNKNOWN;
+}
+
+static int have_driver(const char *name)
+{
+    const char *menus[256], *names[256];
+    const char **m = menus, **d = names;
+    int n = 256, found = 0;
+    plgDevs(&m, &d, &n); /* n: capacity in, count out; the strings belong to PLplot */
+    for (int k = 0; k < n && !found; k++)
+        found = d[k] && strcmp(d[k], name) == 0;
+    return found;
+}
+
+/* The driver for the format, or NULL. Leaves PLplot's driver table loaded (plend frees it). */
+static const char *pick_driver(plot_format format)
+{
+    if (format == PLOT_FORMAT_PNG)
+        return have_driver("pngcairo") ? "pngcairo" : NULL;
+    if (format == PLOT_FORMAT_SVG)
+        return have_driver("svgcairo") ? "svgcairo" : have_driver("svg") ? "svg" : NULL;
+    return NULL;
+}
+
+static int no_driver(plot_format format, char *err, size_t errsz)
+{
+    snprintf(err, errsz,
+             "PLplot has no %s driver here (%s); install the package plplot-driver-cairo",
+             format == PLOT_FORMAT_PNG ? "PNG" : "SVG",
+             format == PLOT_FORMAT_PNG ? "pngcairo" : "svgcairo or svg");
+    return -1;
+}
+
+int plot_check_driver(plot_format format, char *err, size_t errsz)
+{
+    const char *driver;
+    if (format == PLOT_FORMAT_UNKNOWN) {
+        snprintf(err, errsz, "the plot file name must end in .png or .svg");
+        return -1;
+    }
+    plplot_begin();
+    driver = pick_driver(format);
+    plend(); /* releases the driver table plgDevs loaded */
+    plplot_end();
+    return driver ? 0 : no_driver(format, err, errsz);
+}
+
+/* ---- the diagram ------------------------------------------------------------------------ */
+
+typedef struct point {
+    int branch, ispeed, ambiguous;
+    double speed, omega;
+} point;
+
+static int by_branch_then_speed(const void *pa, const void *pb)
+{
+    const point *a = pa, *b = pb;
+    if (a->branch != b->branch)
+        return a->branch < b->branch ? -1 : 1;
+    return (a->ispeed > b->ispeed) - (a->ispeed < b->ispeed);
+}
+
+typedef struct diagram {
+    point *pts;
+    size_t npts;
+    int nspeeds, nbranches, any_ambiguous;
+    double xmin, xmax, ymax; /* the window, in plotted units */
+    int xexp, yexp;          /* plotted units: 10^xexp and 10^yexp rad/s */
+    const char *title;
+} diagram;
+
+/* The slope of omega = k Omega in plotted units. */
+static double slope(const diagram *d, int k) { return k * pow(10.0, d->xexp - d->yexp); }
+
+/* 0 below 10^4, else the power of 1000 that brings the axis maximum below 10^4 (PLplot would
+ * otherwise put an "(x10^n)" factor at the end of the axis, where it can fall off the page). */
+static int axis_exponent(double max)
+{
+    int e = 0;
+    while (max >= 1e4 && e < 300) {
+        max /= 1e3;
+        e += 3;
+    }
+    return e;
+}
+
+static void set_palette(void)
+{
+    PLINT r[N_COLOURS], g[N_COLOURS], b[N_COLOURS];
+    for (int k = 0; k < N_COLOURS; k++) {
+        r[k] = palette[k][0];
+        g[k] = palette[k][1];
+        b[k] = palette[k][2];
+    }
+    plscmap0(r, g, b, N_COLOURS);
+}
+
+/* The lines omega = k Omega: different dashes, labelled at their ends. */
+static const struct {
+    int k, style;
+    const char *label;
+} reference_lines[] = {{1, 2, "#gw = #gW"}, {2, 3, "#gw = 2#gW"}};
+#define N_REFERENCE_LINES ((int)(sizeof reference_lines / sizeof reference_lines[0]))
+
+static void draw_reference_lines(const diagram *d)
+{
+    plcol0(COL_REFERENCE);
+    plwidth(1.5);
+    for (int r = 0; r < N_REFERENCE_LINES; r++) {
+        double m = slope(d, reference_lines[r].k);
+        PLFLT x[2] = {d->xmin, d->xmax}, y[2] = {m * d->xmin, m * d->xmax};
+        pllsty(reference_lines[r].style);
+        plline(2, x, y);
+    }
+    pllsty(1);
+}
+
+/*
+ * Labels of the reference lines. A line that leaves the window through the right edge below the
+ * legend (whose lower edge is `legend_bottom`, in viewport units) gets its label just outside
+ * that edge, labels pushed apart when the lines end close together; any other line gets its
+ * label along the line, just inside the window.
+ */
+static void label_reference_lines(const diagram *d, double legend_bottom)
+{
+    PLFLT px0, px1, py0, py1, vx0, vx1, vy0, vy1, def_ht, ht;
+    double mm_w, mm_h, gap, pos[N_REFERENCE_LINES];
+    int at_right[N_REFERENCE_LINES];
+
+    plgspa(&px0, &px1, &py0, &py1);
+    plgvpd(&vx0, &vx1, &vy0, &vy1);
+    plschr(0, 0.85 * CHAR_SCALE);
+    plgchr(&def_ht, &ht);
+    mm_w = (px1 - px0) * (vx1 - vx0); /* viewport size in mm */
+    mm_h = (py1 - py0) * (vy1 - vy0);
+    gap = 1.25 * ht / mm_h; /* label spacing in viewport units */
+
+    for (int r = 0; r < N_REFERENCE_LINES; r++) {
+        pos[r] = slope(d, reference_lines[r].k) * d->xmax / d->ymax;
+        at_right[r] = pos[r] <= 1.0 && pos[r] < legend_bottom - gap;
+    }
+    /* Push right-edge labels apart (they are in increasing order of k, so of pos). */
+    for (int r = 1; r < N_REFERENCE_LINES; r++) {
+        if (at_right[r] && at_right[r - 1] && pos[r] - pos[r - 1] < gap) {
+            double mid = 0.5 * (pos[r] + pos[r - 1]);
+            pos[r - 1] = fmax(0.0, mid - 0.5 * gap);
+            pos[r] = pos[r - 1] + gap;
+        }
+    }
+
+    plcol0(COL_REFERENCE);
+    for (int r = 0; r < N_REFERENCE_LINES; r++) {
+        double m = slope(d, reference_lines[r].k), x_end, sx, sy, ux, uy, len, xl, yl;
+        if (at_right[r]) {
+            plmtex("rv", 0.5, pos[r], 0.0, reference_lines[r].label);
+            continue;
+        }
+        /* Along the line, near where it leaves the window (through the top, or through the
+         * right edge next to the legend), clear of it on its upper left (the text is centred
+         * vertically on its reference point). */
+        x_end = fmin(d->xmax, d->ymax / m);
+        if (x_end <= d->xmin + 0.05 * (d->xmax - d->xmin))
+            continue; /* (almost) nothing of the line is visible */
+        sx = mm_w / (d->xmax - d->xmin);
+        sy = mm_h / d->ymax;
+        ux = sx;
+        uy = m * sy;
+        len = hypot(ux, uy);
+        xl = d->xmin + 0.97 * (x_end - d->xmin);
+        yl = m * xl;
+        xl += -uy / len * (1.1 * ht + 0.8) / sx;
+        yl += ux / len * (1.1 * ht + 0.8) / sy;
+        plptex(xl, yl, 1.0, m, 1.0, reference_lines[r].label);
+    }
+    plschr(0, CHAR_SCALE);
+}
+
+/* Draws n points of one branch at consecutive speeds: a line, and markers of the given size
+ * (0: none, except for a lone point, which would be invisible otherwise). */
+static void draw_run(const point *first, size_t n, double marker_size, PLFLT *x, PLFLT *y)
+{
+    for (size_t k = 0; k < n; k++) {
+        x[k] = first[k].speed;
+        y[k] = first[k].omega;
+    }
+    plcol0(branch_colour(first->branch));
+    plwidth(2.0);
+    if (n >= 2)
+        plline((PLINT)n, x, y);
+    if (marker_size > 0 || n == 1) {
+        plschr(0, (marker_size > 0 ? marker_size : MARKER_SIZE) * CHAR_SCALE);
+        plstring((PLINT)n, x, y, MARKER);
+        plschr(0, CHAR_SCALE);
+    }
+}
+
+static void draw_ambiguous(const diagram *d, PLFLT *x, PLFLT *y)
+{
+    PLINT n = 0;
+    for (size_t k = 0; k < d->npts; k++) {
+        if (d->pts[k].ambiguous) {
+            x[n] = d->pts[k].speed;
+            y[n] = d->pts[k].omega;
+            n++;
+        }
+    }
+    if (n) {
+        plcol0(COL_AMBIGUOUS);
+        plschr(0, CHAR_SCALE);
+        plstring(n, x, y, AMBIGUOUS);
+    }
+}
+
+/* The legend in the right margin, top-aligned with the plot; returns its lower edge in
+ * viewport units (1 = top of the plot). */
+static double draw_legend(const diagram *d, int markers)
+{
+    enum { MAX_ENTRIES = LEGEND_BRANCHES + 4 };
+    char texts[MAX_ENTRIES][64];
+    const char *text[MAX_ENTRIES], *symbols[MAX_ENTRIES];
+    PLINT opt[MAX_ENTRIES], text_colours[MAX_ENTRIES], line_colours[MAX_ENTRIES];
+    PLINT line_styles[MAX_ENTRIES], symbol_colours[MAX_ENTRIES], symbol_numbers[MAX_ENTRIES];
+    PLFLT line_widths[MAX_ENTRIES], symbol_scales[MAX_ENTRIES], width, height;
+    int n = 0, shown = d->nbranches < LEGEND_BRANCHES ? d->nbranches : LEGEND_BRANCHES;
+
+    for (int k = 0; k < MAX_ENTRIES; k++) {
+        text[k] = texts[k];
+        text_colours[k] = COL_AXES;
+        line_styles[k] = 1;
+        line_widths[k] = 2.0;
+        symbols[k] = MARKER;
+        symbol_numbers[k] = 2; /* at both ends of the sample line */
+        symbol_scales[k] = MARKER_SIZE;
+        symbol_colours[k] = COL_AXES;
+        line_colours[k] = COL_AXES;
+    }
+    for (int b = 1; b <= shown; b++, n++) {
+        opt[n] = PL_LEGEND_LINE | (markers ? PL_LEGEND_SYMBOL : 0);
+        snprintf(texts[n], sizeof texts[n], "branch %d", b);
+        line_colours[n] = symbol_colours[n] = branch_colour(b);
+    }
+    if (d->nbranches > shown) {
+        opt[n] = PL_LEGEND_NONE;
+        snprintf(texts[n], sizeof texts[n], "+ %d more", d->nbranches - shown);
+        n++;
+    }
+    for (int r = 0; r < N_REFERENCE_LINES; r++, n++) {
+        opt[n] = PL_LEGEND_LINE;
+        snprintf(texts[n], sizeof texts[n], "%s", reference_lines[r].label);
+        line_colours[n] = COL_REFERENCE;
+        line_styles[n] = reference_lines[r].style;
+        line_widths[n] = 1.5;
+    }
+    if (d->any_ambiguous) {
+        opt[n] = PL_LEGEND_SYMBOL;
+        snprintf(texts[n], sizeof texts[n], "ambiguous");
+        symbols[n] = AMBIGUOUS;
+        symbol_numbers[n] = 1;
+        symbol_scales[n] = 1.0;
+        symbol_colours[n] = COL_AMBIGUOUS;
+        n++;
+    }
+    /* Upper left corner at the plot's upper right corner, moved right by the gap. */
+    pllegend(&width, &height, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
+             PL_POSITION_VIEWPORT | PL_POSITION_INSIDE | PL_POSITION_LEFT | PL_POSITION_TOP,
+             1.0 + LEGEND_GAP, 0.0, 0.05, COL_BACKGROUND, COL_AXES, 1, 0, 1, n, opt, 0.6, 0.8,
+             2.0, 0.0, text_colours, text, NULL, NULL, NULL, NULL, line_colours, line_styles,
+             line_widths, symbol_colours, symbol_scales, symbol_numbers, symbols);
+    return 1.0 - height; /* viewport units */
+}
+
+/* "name [rad/s]" or "name [10^e rad/s]" (PLplot text escapes). */
+static void axis_label(char *buf, size_t n, const char *name, int exponent)
+{
+    if (exponent)
+        snprintf(buf, n, "%s [10#u%d#d rad/s]", name, exponent);
+    else
+        snprintf(buf, n, "%s [rad/s]", name);
+}
+
+static void draw(const diagram *d, PLFLT *x, PLFLT *y)
+{
+    int markers = d->nspeeds <= MARKERS_UP_TO_SPEEDS;
+    double marker_size = !markers                                      ? 0.0
+                         : d->nspeeds > SMALL_MARKERS_ABOVE_SPEEDS ? 0.7 * MARKER_SIZE
+                                                                   : MARKER_SIZE;
+    char xlabel[64], ylabel[64];
+    size_t start = 0;
+
+    set_palette();
+    pladv(0);
+    plschr(0, CHAR_SCALE);
+    plvpor(VP_X0, VP_X1, VP_Y0, VP_Y1);
+    plwind(d->xmin, d->xmax, 0.0, d->ymax);
+
+    plcol0(COL_GRID);
+    plwidth(1.0);
+    plbox("g", 0.0, 0, "g", 0.0, 0);
+
+    draw_reference_lines(d);
+
+    /* Runs of one branch at consecutive speeds (the points are sorted that way). */
+    for (size_t k = 1; k <= d->npts; k++) {
+        if (k == d->npts || d->pts[k].branch != d->pts[k - 1].branch ||
+            d->pts[k].ispeed != d->pts[k - 1].ispeed + 1) {
+            draw_run(d->pts + start, k - start, marker_size, x, y);
+            start = k;
+        }
+    }
+    draw_ambiguous(d, x, y);
+
+    plcol0(COL_AXES);
+    plwidth(1.0);
+    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+    axis_label(xlabel, sizeof xlabel, "hub speed #gW", d->xexp);
+    axis_label(ylabel, sizeof ylabel, "natural frequency #gw", d->yexp);
+    pllab(xlabel, ylabel, d->title);
+    label_reference_lines(d, draw_legend(d, markers));
+}
+
+/* Reads the points out of c and sets the ranges. */
+static int collect(const rb_campbell *c, diagram *d, char *err, size_t errsz)
+{
+    int ns = rb_campbell_speed_count(c), nm = rb_campbell_mode_count(c);
+    double smin = INFINITY, smax = -INFINITY, wmax = 0;
+
+    d->nspeeds = ns;
+    d->npts = 0;
+    d->pts = ns > 0 && nm > 0 ? malloc((size_t)ns * (size_t)nm * sizeof *d->pts) : NULL;
+    if (!d->pts) {
+        snprintf(err, errsz, "cannot plot: %s", ns > 0 && nm > 0 ? "out of memory" : "no data");
+        return -1;
+    }
+    for (int is = 0; is < ns; is++) {
+        for (int im = 0; im < nm; im++) {
+            rb_mode_point mp;
+            rb_status st = rb_campbell_get(c, is, im, &mp);
+            if (st != RB_OK) {
+                snprintf(err, errsz, "cannot plot: reading mode %d at speed %d: %s", im + 1,
+                         is + 1, rb_status_text(st));
+                return -1;
+            }
+            smin = fmin(smin, mp.speed);
+            smax = fmax(smax, mp.speed);
+            if (!isfinite(mp.omega))
+                continue;
+            wmax = fmax(wmax, mp.omega);
+            d->pts[d->npts++] = (point){mp.branch, is, mp.ambiguous != 0, mp.speed, mp.omega};
+            if (mp.branch > d->nbranches)
+                d->nbranches = mp.branch;
+            d->any_ambiguous |= mp.ambiguous != 0;
+        }
+    }
+    qsort(d->pts, d->npts, sizeof *d->pts, by_branch_then_speed);
+
+    if (smax > smin) {
+        d->xmin = smin;
+        d->xmax = smax;
+    } else { /* one speed: a window around it */
+        double half = fmax(1.0, 0.1 * smin);
+        d->xmin = fmax(0.0, smin - half);
+        d->xmax = smin + half;
+    }
+    d->ymax = wmax > 0 ? 1.06 * wmax : 1.0;
+
+    /* Plotted units: rad/s, or 10^3 rad/s etc. for large values. */
+    d->xexp = axis_exponent(fmax(fabs(d->xmin), fabs(d->xmax)));
+    d->yexp = axis_exponent(d->ymax);
+    if (d->xexp || d->yexp) {
+        double xs = pow(10.0, -d->xexp), ys = pow(10.0, -d->yexp);
+        for (size_t k = 0; k < d->npts; k++) {
+            d->pts[k].speed *= xs;
+            d->pts[k].omega *= ys;
+        }
+        d->xmin *= xs;
+        d->xmax *= xs;
+        d->ymax *= ys;
+    }
+    return 0;
+}
+
+int plot_campbell(atomic_file *out, const rb_campbell *c, const char *title, char *err,
+                  size_t errsz)
+{
+    const char *path = atomic_file_path(out);
+    plot_format format = plot_format_of(path);
+    diagram d = {0};
+    const char *driver;
+    PLFLT *x = NULL, *y = NULL;
+    struct stat st;
+    int rc = -1;
+
+    d.title = title;
+    if (format == PLOT_FORMAT_UNKNOWN) {
+        snprintf(err, errsz, "cannot plot to '%s': the name must end in .png or .svg", path);
+        return -1;
+    }
+    if (collect(c, &d, err, errsz) != 0)
+        goto done;
+    x = malloc((d.npts ? d.npts : 1) * sizeof *x);
+    y = malloc((d.npts ? d.npts : 1) * sizeof *y);
+    if (!x || !y) {
+        snprintf(err, errsz, "cannot plot: out of memory");
+        goto done;
+    }
+
+    plplot_begin();
+    driver = pick_driver(format);
+    if (driver) {
+        plsdev(driver);
+        plsfnam(atomic_file_temp_path(out));
+        plspage(0.0, 0.0, PAGE_WIDTH, PAGE_HEIGHT, 0, 0);
+        plscolbg(255, 255, 255);
+        plinit();
+        draw(&d, x, y);
+    }
+    plend();
+    plplot_end();
+
+    if (!driver) {
+        no_driver(format, err, errsz);
+        goto done;
+    }
+    if (stat(atomic_file_temp_path(out), &st) != 0 || st.st_size == 0) {
+        snprintf(err, errsz, "cannot plot to '%s': PLplot wrote nothing%s%s", path,
+                 plplot_message[0] ? ": " : "", plplot_message);
+        goto done;
+    }
+    rc = 0;
+done:
+    free(x);
+    free(y);
+    free(d.pts);
+    return rc;
+}
