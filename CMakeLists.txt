@@ -18,6 +18,8 @@ pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+# SUNDIALS 6.4 ships no pkg-config file: its CMake package gives the SUNDIALS:: targets.
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS ida nvecserial)
 
 set(ROTBEAM_WARN -Wall -Wextra -Wpedantic)
 if(ROTBEAM_WERROR)
@@ -30,14 +32,16 @@ file(GLOB ROTBEAM_LIB_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/src/model/*.c
      ${PROJECT_SOURCE_DIR}/src/fe/*.c
      ${PROJECT_SOURCE_DIR}/src/linalg/*.c
-     ${PROJECT_SOURCE_DIR}/src/modal/*.c)
+     ${PROJECT_SOURCE_DIR}/src/modal/*.c
+     ${PROJECT_SOURCE_DIR}/src/dynamics/*.c)
 add_library(rotbeam ${ROTBEAM_LIB_SOURCES})
 target_include_directories(rotbeam
   PUBLIC  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(rotbeam PRIVATE _DEFAULT_SOURCE)
 target_compile_options(rotbeam PRIVATE ${ROTBEAM_WARN})
-target_link_libraries(rotbeam PRIVATE PkgConfig::LAPACKE PkgConfig::OPENBLAS PkgConfig::INIH m)
+target_link_libraries(rotbeam PRIVATE SUNDIALS::ida SUNDIALS::nvecserial
+                      PkgConfig::LAPACKE PkgConfig::OPENBLAS PkgConfig::INIH m)
 set_target_properties(rotbeam PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
                       PUBLIC_HEADER ${PROJECT_SOURCE_DIR}/include/rotbeam.h)
 

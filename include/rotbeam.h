@@ -44,7 +44,9 @@ const char *rb_version(void);
     X(RB_ERR_LAPACK, -7, "linear algebra failure")                                           \
     X(RB_ERR_NOCONV, -8, "no convergence")                                                   \
     X(RB_ERR_UNSUPPORTED, -9, "unsupported combination of options")                          \
-    X(RB_ERR_CANCELLED, -10, "cancelled by the caller")
+    X(RB_ERR_CANCELLED, -10, "cancelled by the caller")                                      \
+    X(RB_ERR_SOLVER, -11, "time integration failed")                                         \
+    X(RB_ERR_NONFINITE, -12, "non-finite value in the state")
 
 typedef enum rb_status {
 #define RB_STATUS_ENUM_(name, value, text) name = value,
@@ -210,6 +212,83 @@ rb_status rb_campbell_get(const rb_campbell *c, int ispeed, int imode, rb_mode_p
 
 /** sqrt(rho A L^4 / (E I)) [s]: multiply a frequency or speed by it to get omega-bar or lambda. */
 double rb_params_time_scale(const rb_params *p);
+
+
+/* ------------------------------------------------------------------------------------------ */
+/* Time-domain simulation                                                                     */
+/* ------------------------------------------------------------------------------------------ */
+
+typedef enum rb_dyn_model {
+    RB_MODEL_FULL = 0,       /**< axial u + transverse v + hub, Eqs. 44-46 */
+    RB_MODEL_SIMPLIFIED = 1, /**< transverse v + hub, Eqs. 47-48 */
+    RB_MODEL_LINEAR = 2      /**< simplified without the geometric stiffness K_v2 */
+} rb_dyn_model;
+
+typedef enum rb_motion_profile {
+    RB_MOTION_CONSTANT = 0, /**< prescribed hub speed = speed */
+    RB_MOTION_SPINUP = 1,   /**< prescribed smooth spin-up to speed in spinup_time */
+    RB_MOTION_TORQUE = 2    /**< free hub driven by a torque (constant or table) */
+} rb_motion_profile;
+
+typedef struct rb_sim_options {
+    rb_dyn_model model;
+    rb_motion_profile profile;
+    double speed;           /**< [rad/s] constant speed, final spin-up speed, or initial speed (torque) */
+    double spinup_time;     /**< T [s] of the spin-up profile, > 0 */
+    double torque;          /**< [N m] constant hub torque (profile torque without a table) */
+    const double *torque_t; /**< optional table: times [s], strictly increasing (NULL: constant) */
+    const double *torque_v; /**< table values [N m] */
+    int torque_n;           /**< table length (>= 2 when given) */
+    double tip_deflection;  /**< [m] initial static pluck at the tip (0: undeformed) */
+    double rtol, atol;      /**< integrator tolerances */
+    double duration;        /**< [s] end time */
+    double step;            /**< [s] output sampling interval */
+    long max_steps;         /**< integrator step limit (<= 0: default 500000) */
+} rb_sim_options;
+
+/** full model, constant speed 1 rad/s, spin-up 15 s, no pluck, rtol 1e-6, atol 1e-9, 10 s, 0.01 s. */
+void rb_sim_options_default(rb_sim_options *o);
+/** Checks ranges and consistency of the options. */
+rb_status rb_sim_options_check(const rb_sim_options *o, rb_error *err);
+
+/** One output row. Quantities not defined for a model (tip_axial of the simplified) are 0. */
+typedef struct rb_sample {
+    double t;                /**< [s] */
+    double tip_deflection;   /**< v(L) [m], positive in the direction of positive rotation */
+    double tip_axial;        /**< u(L) [m] (full model) */
+    double hub_angle;        /**< hub angle [rad] */
+    double hub_speed;        /**< hub speed [rad/s] */
+    double hub_acceleration; /**< hub angular acceleration [rad/s^2] */
+    double hub_torque;       /**< [N m] applied (free hub) or required (prescribed motion) */
+    double root_shear;       /**< S0 = EI v'''(0) [N], from the reactions at the clamped DOFs */
+    double root_moment;      /**< M0 = EI v''(0) [N m], from the reactions */
+    double energy;           /**< [J] the Hamiltonian T + V_elastic - (1/2) W^2 v^T K_v2 v */
+    double angular_momentum; /**< [kg m^2/s] about the hub axis */
+} rb_sample;
+
+/** Called at every output time; a non-zero return stops the run (RB_ERR_CANCELLED). */
+typedef int (*rb_sample_fn)(void *user, const rb_sample *s);
+
+typedef struct rb_sim_stats {
+    long steps, residual_evals, jacobian_evals, newton_iters, newton_fails, error_test_fails;
+    double t_reached; /**< last time the integrator reached */
+} rb_sim_stats;
+
+typedef struct rb_sim rb_sim;
+
+rb_status rb_sim_create(const rb_params *p, const rb_sim_options *o, rb_sim **out, rb_error *err);
+void rb_sim_destroy(rb_sim *s);
+/**
+ * Integrates from t = 0 to duration, calling sample() at t = 0, step, 2 step, ... and at the end.
+ * On failure (RB_ERR_SOLVER, RB_ERR_NONFINITE) every row reached was already delivered and
+ * err names the time reached and the reason.
+ */
+rb_status rb_sim_run(rb_sim *s, rb_sample_fn sample, void *user, rb_progress_fn progress, void *puser,
+                     rb_error *err);
+void rb_sim_get_stats(const rb_sim *s, rb_sim_stats *st);
+
+/** The simulation options held by a model ([model], [motion], [initial], [solver], [output]). */
+rb_status rb_model_sim_options(const rb_model *m, rb_sim_options *out, rb_error *err);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,75 @@
+/*
+ * Internal interfaces of the time-domain models (src/dynamics/).
+ *
+ * Generalized coordinates q in field order: [u (n, full model only)] [v, theta (2n)]
+ * [alpha (free hub only)]; velocities w = q'. Prescribed hub motion (constant, spin-up)
+ * removes alpha from q: its angle, speed and acceleration are known functions of time.
+ * The integrator state is y = [q; w] with the residual
+ *     F_q = q' - w,     F_w = R(t, q, w, w')      (Eqs. 44-46, 47-48, see equations.c).
+ */
+#ifndef RB_DYNAMICS_H
+#define RB_DYNAMICS_H
+
+#include "fe/assembly.h"
+#include "linalg/bordered.h"
+#include "rotbeam.h"
+
+typedef struct rb_dyn {
+    const rb_fe *fe;
+    rb_sim_options o;
+    int has_u, has_hub;   /**< full model; free hub */
+    int nu, nv;           /**< field sizes (nu = 0 without the axial field) */
+    int ou, ov, oa;       /**< offsets of u, v, alpha in q */
+    int nb, N;            /**< beam DOFs, total DOFs */
+    int kd;               /**< half band width of the beam block in band (node-interleaved) order */
+    int *band_of;         /**< q index (beam part) -> band index */
+    rb_band *Kg;          /**< geometric stiffness used: fe->Kv2, or zero for the linear model */
+    rb_band *D;           /**< Mv - Kg */
+    double *w1, *w2, *w3, *w4; /**< work vectors of length max(nu, nv) */
+} rb_dyn;
+
+/** Hub kinematics at time t: prescribed by the profile, or taken from the state. */
+typedef struct rb_hub_state {
+    double angle, speed, accel;
+} rb_hub_state;
+
+rb_status rb_dyn_create(const rb_fe *fe, const rb_sim_options *o, rb_dyn **out, rb_error *err);
+void rb_dyn_destroy(rb_dyn *d);
+
+/* motion.c */
+void rb_motion_prescribed(const rb_sim_options *o, double t, rb_hub_state *h);
+double rb_motion_torque(const rb_sim_options *o, double t);
+void rb_dyn_hub(const rb_dyn *d, double t, const double *q, const double *w, const double *a, rb_hub_state *h);
+
+/* equations.c */
+/** r = R(t, q, w, a) (N entries). Also returns the hub-equation value without the applied
+    torque (the torque the motion needs) in *hub_load when non-NULL. */
+void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
+                     double *r, double *hub_load);
+/** Hamiltonian E = (1/2) w^T M(q) w + V_elastic and angular momentum about the hub axis. */
+void rb_dyn_energy(const rb_dyn *d, double t, const double *q, const double *w, double *energy,
+                   double *momentum);
+
+/* jacobian.c */
+/**
+ * S = ca dR/dq + cb dR/dw + cm dR/dw' at (t, q, w, a), assembled into the bordered band
+ * matrix S (band order). (1, cj, cj^2) gives the Newton matrix of the reduced system,
+ * (0, 1, cj) the matrix T of its right-hand side, (0, 0, 1) the mass matrix.
+ */
+void rb_dyn_partials(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
+                     double ca, double cb, double cm, rb_bordered *S);
+/** q-order vector -> band order and back. */
+void rb_dyn_to_band(const rb_dyn *d, const double *x, double *xb);
+void rb_dyn_from_band(const rb_dyn *d, const double *xb, double *x);
+
+/* root_forces.c */
+/** S0 = EI v'''(0) and M0 = EI v''(0) from the reactions at the clamped root DOFs. */
+void rb_dyn_root_forces(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
+                        double *S0, double *M0);
+
+/* initial_state.c */
+/** q0, w0 (static pluck at the initial speed, steady stretch, at rest relative to the hub)
+    and consistent accelerations a0. */
+rb_status rb_dyn_initial_state(const rb_dyn *d, double *q, double *w, double *a, rb_error *err);
+
+#endif

@@ -1,0 +1,108 @@
+/*
+ * Residual of the equations of motion (NOTES.md errata applied), with b = alpha', g = alpha'':
+ *
+ *   R_u = Mu u'' - 2b C_uv v' + (Ku - b^2 Mu) u - g C_uv v - b^2 Ku2^T                   (Eq. 44)
+ *   R_v = Mv v'' + 2b C_vu u' + (Kv + b^2 (Kg - Mv)) v + g (C_vu u + Cv^T)               (Eq. 45)
+ *   R_a = (I_h + m_a) g + m_a' b - u''^T C_uv v + v''^T C_vu u + Cv v'' - tau            (Eq. 46)
+ *   m_a  = I_b + u^T Mu u + 2 Ku2 u + v^T (Mv - Kg) v                                    (Eq. 42)
+ *   m_a' = 2 u'^T Mu u + 2 Ku2 u' + 2 v'^T (Mv - Kg) v                                   (Eq. 43)
+ *
+ * Kg = K_v2 (full and simplified) or 0 (linear model). The simplified model has no u
+ * (Eqs. 47-48). R_a is the time derivative of the angular momentum minus the torque.
+ */
+#include <string.h>
+
+#include "dynamics/dynamics.h"
+
+static double dot(const double *x, const double *y, int n)
+{
+    double s = 0.0;
+    for (int i = 0; i < n; i++) s += x[i] * y[i];
+    return s;
+}
+
+void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
+                     double *r, double *hub_load)
+{
+    const rb_fe *fe = d->fe;
+    const int nu = d->nu, nv = d->nv;
+    rb_hub_state h;
+    rb_dyn_hub(d, t, q, w, a, &h);
+    const double b = h.speed, g = h.accel;
+    const double *v = q + d->ov, *vd = w + d->ov, *va = a + d->ov;
+    double *rv = r + d->ov;
+    double *t1 = d->w1, *t2 = d->w2;
+
+    /* transverse */
+    rb_band_matvec(fe->Mv, va, rv);
+    rb_band_matvec(fe->Kv, v, t1);
+    for (int i = 0; i < nv; i++) rv[i] += t1[i] + g * fe->Cv[i];
+    rb_band_matvec(d->D, v, t1); /* (Mv - Kg) v */
+    for (int i = 0; i < nv; i++) rv[i] -= b * b * t1[i];
+    double m_a = fe->Ib + dot(v, t1, nv);
+    double mdot = 2.0 * dot(vd, t1, nv);
+    double load = dot(fe->Cv, va, nv);
+
+    if (d->has_u) {
+        const double *u = q + d->ou, *ud = w + d->ou, *ua = a + d->ou;
+        double *ru = r + d->ou;
+        /* axial */
+        rb_band_matvec(fe->Mu, ua, ru);
+        rb_band_matvec(fe->Ku, u, t1);
+        rb_band_matvec(fe->Mu, u, t2);
+        for (int i = 0; i < nu; i++) ru[i] += t1[i] - b * b * t2[i] - b * b * fe->Ku2[i];
+        m_a += dot(u, t2, nu) + 2.0 * dot(fe->Ku2, u, nu);
+        mdot += 2.0 * dot(ud, t2, nu) + 2.0 * dot(fe->Ku2, ud, nu);
+        rb_fe_cuv_apply(fe, vd, t1); /* C_uv v' */
+        for (int i = 0; i < nu; i++) ru[i] -= 2.0 * b * t1[i];
+        rb_fe_cuv_apply(fe, v, t1); /* C_uv v */
+        for (int i = 0; i < nu; i++) ru[i] -= g * t1[i];
+        load -= dot(ua, t1, nu);
+        /* coupling into the transverse rows */
+        rb_fe_cvu_apply(fe, ud, t2); /* C_vu u' */
+        for (int i = 0; i < nv; i++) rv[i] += 2.0 * b * t2[i];
+        rb_fe_cvu_apply(fe, u, t2); /* C_vu u */
+        for (int i = 0; i < nv; i++) rv[i] += g * t2[i];
+        load += dot(va, t2, nv);
+    }
+    load += (fe->Ih + m_a) * g + mdot * b;
+    if (d->has_hub) r[d->oa] = load - rb_motion_torque(&d->o, t);
+    if (hub_load) *hub_load = load;
+}
+
+void rb_dyn_energy(const rb_dyn *d, double t, const double *q, const double *w, double *energy,
+                   double *momentum)
+{
+    const rb_fe *fe = d->fe;
+    const int nu = d->nu, nv = d->nv;
+    rb_hub_state h;
+    rb_dyn_hub(d, t, q, w, NULL, &h);
+    const double b = h.speed;
+    const double *v = q + d->ov, *vd = w + d->ov;
+    double *t1 = d->w1;
+    rb_band_matvec(d->D, v, t1);
+    double m_a = fe->Ib + dot(v, t1, nv);
+    rb_band_matvec(fe->Mv, vd, t1);
+    double T2 = 0.5 * dot(vd, t1, nv);
+    double link = dot(fe->Cv, vd, nv); /* angular momentum of the relative motion */
+    rb_band_matvec(fe->Kv, v, t1);
+    double V = 0.5 * dot(v, t1, nv);
+    if (d->has_u) {
+        const double *u = q + d->ou, *ud = w + d->ou;
+        rb_band_matvec(fe->Mu, u, t1);
+        m_a += dot(u, t1, nu) + 2.0 * dot(fe->Ku2, u, nu);
+        rb_band_matvec(fe->Mu, ud, t1);
+        T2 += 0.5 * dot(ud, t1, nu);
+        rb_band_matvec(fe->Ku, u, t1);
+        V += 0.5 * dot(u, t1, nu);
+        rb_fe_cuv_apply(fe, v, t1);
+        link -= dot(ud, t1, nu);
+        /* + v'^T C_vu u written as u^T C_uv v' */
+        double *t2 = d->w2;
+        rb_fe_cuv_apply(fe, vd, t2);
+        link += dot(u, t2, nu);
+    }
+    const double H = (fe->Ih + m_a) * b + link;
+    if (momentum) *momentum = H;
+    if (energy) *energy = T2 + 0.5 * (fe->Ih + m_a) * b * b + b * link + V;
+}

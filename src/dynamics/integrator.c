@@ -1,0 +1,312 @@
+/*
+ * Time integration with SUNDIALS IDA (variable-order BDF, error-controlled) on the residual
+ * form F(t, y, y') = 0 with y = [q; w]:
+ *     F_q = q' - w,     F_w = R(t, q, w, w').
+ * Newton matrix J = dF/dy + cj dF/dy' = [cj I, -I; A, B + cj M] (A, B, M the partials of R).
+ * Eliminating the position block leaves the N x N bordered band system
+ *     (A + cj B + cj^2 M) x_q = b_w + (B + cj M) b_q,     x_w = cj x_q - b_q,
+ * so the custom linear solver below only factors a band LU with a Schur complement for the
+ * hub border (linalg/bordered.c). The Jacobian is analytic (jacobian.c); no dense N x N
+ * matrix exists anywhere on the time-stepping path. IDA owns the decision when to refresh
+ * the Jacobian (modified Newton); our SUNMatrix is a thin handle on the two bordered matrices.
+ */
+#include <ida/ida.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+
+#include "core/error.h"
+#include "dynamics/integrator.h"
+
+struct rb_integrator {
+    const rb_dyn *d;
+    int N;
+    rb_bordered *S, *T;
+    double cj;
+    double *bq, *bw, *tmp; /* band-order work vectors */
+    int nonfinite;
+    double nonfinite_t;
+    char msg[256];
+    SUNContext ctx;
+    void *ida;
+    N_Vector y, yp;
+    SUNMatrix A;
+    SUNLinearSolver LS;
+};
+
+/* ---- residual and Jacobian callbacks ---------------------------------------------------- */
+
+static int residual(sunrealtype t, N_Vector y, N_Vector yp, N_Vector rr, void *user)
+{
+    rb_integrator *it = user;
+    const int N = it->N;
+    const double *Y = N_VGetArrayPointer(y), *YP = N_VGetArrayPointer(yp);
+    double *R = N_VGetArrayPointer(rr);
+    for (int i = 0; i < 2 * N; i++)
+        if (!isfinite(Y[i]) || !isfinite(YP[i])) {
+            if (!it->nonfinite) it->nonfinite_t = t;
+            it->nonfinite = 1;
+            return -1;
+        }
+    for (int i = 0; i < N; i++) R[i] = YP[i] - Y[N + i];
+    rb_dyn_residual(it->d, t, Y, Y + N, YP + N, R + N, NULL);
+    return 0;
+}
+
+static int jacobian(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector rr, SUNMatrix J,
+                    void *user, N_Vector t1, N_Vector t2, N_Vector t3)
+{
+    (void)rr;
+    (void)J;
+    (void)t1;
+    (void)t2;
+    (void)t3;
+    rb_integrator *it = user;
+    const int N = it->N;
+    const double *Y = N_VGetArrayPointer(y), *YP = N_VGetArrayPointer(yp);
+    rb_dyn_partials(it->d, t, Y, Y + N, YP + N, 1.0, cj, cj * cj, it->S);
+    rb_dyn_partials(it->d, t, Y, Y + N, YP + N, 0.0, 1.0, cj, it->T);
+    it->cj = cj;
+    return 0;
+}
+
+/* ---- a SUNMatrix that only stands for the bordered matrices ---------------------------- */
+
+static SUNMatrix_ID mat_id(SUNMatrix A)
+{
+    (void)A;
+    return SUNMATRIX_CUSTOM;
+}
+static void mat_destroy(SUNMatrix A)
+{
+    if (!A) return;
+    free(A->ops);
+    free(A);
+}
+static int mat_zero(SUNMatrix A)
+{
+    (void)A;
+    return 0; /* the Jacobian routine assembles from scratch */
+}
+static SUNMatrix mat_new(SUNContext ctx, void *content);
+static SUNMatrix mat_clone(SUNMatrix A) { return mat_new(A->sunctx, A->content); }
+static SUNMatrix mat_new(SUNContext ctx, void *content)
+{
+    SUNMatrix A = calloc(1, sizeof *A);
+    if (!A) return NULL;
+    A->ops = calloc(1, sizeof *A->ops);
+    if (!A->ops) {
+        free(A);
+        return NULL;
+    }
+    A->ops->getid = mat_id;
+    A->ops->clone = mat_clone;
+    A->ops->destroy = mat_destroy;
+    A->ops->zero = mat_zero;
+    A->content = content;
+    A->sunctx = ctx;
+    return A;
+}
+
+/* ---- the linear solver: bordered band LU of the reduced system ------------------------ */
+
+static SUNLinearSolver_Type ls_type(SUNLinearSolver S)
+{
+    (void)S;
+    return SUNLINEARSOLVER_DIRECT;
+}
+static SUNLinearSolver_ID ls_id(SUNLinearSolver S)
+{
+    (void)S;
+    return SUNLINEARSOLVER_CUSTOM;
+}
+static int ls_init(SUNLinearSolver S)
+{
+    (void)S;
+    return SUNLS_SUCCESS;
+}
+static int ls_setup(SUNLinearSolver S, SUNMatrix A)
+{
+    (void)A;
+    rb_integrator *it = S->content;
+    return rb_bordered_factor(it->S) == 0 ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
+}
+static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol)
+{
+    (void)A;
+    (void)tol;
+    rb_integrator *it = S->content;
+    const rb_dyn *d = it->d;
+    const int N = it->N;
+    const double *B = N_VGetArrayPointer(b);
+    double *X = N_VGetArrayPointer(x);
+    rb_dyn_to_band(d, B, it->bq);     /* b_q */
+    rb_dyn_to_band(d, B + N, it->bw); /* b_w */
+    rb_bordered_matvec(it->T, it->bq, it->tmp);
+    for (int i = 0; i < N; i++) it->bw[i] += it->tmp[i];
+    if (rb_bordered_solve(it->S, it->bw) != 0) return SUNLS_PACKAGE_FAIL_UNREC;
+    for (int i = 0; i < N; i++) it->tmp[i] = it->cj * it->bw[i] - it->bq[i];
+    rb_dyn_from_band(d, it->bw, X);
+    rb_dyn_from_band(d, it->tmp, X + N);
+    return SUNLS_SUCCESS;
+}
+static int ls_free(SUNLinearSolver S)
+{
+    if (!S) return 0;
+    free(S->ops);
+    free(S);
+    return 0;
+}
+
+static void silent_errors(int code, const char *module, const char *function, char *msg, void *user)
+{
+    (void)code;
+    (void)module;
+    rb_integrator *it = user;
+    snprintf(it->msg, sizeof it->msg, "%s: %s", function, msg);
+}
+
+/* ---- public (internal) interface -------------------------------------------------------- */
+
+void rb_integrator_destroy(rb_integrator *it)
+{
+    if (!it) return;
+    if (it->ida) IDAFree(&it->ida);
+    if (it->LS) ls_free(it->LS);
+    if (it->A) mat_destroy(it->A);
+    if (it->y) N_VDestroy(it->y);
+    if (it->yp) N_VDestroy(it->yp);
+    if (it->ctx) SUNContext_Free(&it->ctx);
+    rb_bordered_destroy(it->S);
+    rb_bordered_destroy(it->T);
+    free(it->bq);
+    free(it->bw);
+    free(it->tmp);
+    free(it);
+}
+
+rb_status rb_integrator_create(const rb_dyn *d, const double *q0, const double *w0, const double *a0,
+                               rb_integrator **out, rb_error *err)
+{
+    *out = NULL;
+    rb_integrator *it = calloc(1, sizeof *it);
+    if (!it) return rb_error_set(err, RB_ERR_NOMEM, "out of memory");
+    it->d = d;
+    it->N = d->N;
+    const int N = d->N;
+    it->S = rb_bordered_create(d->nb, d->kd, d->has_hub);
+    it->T = rb_bordered_create(d->nb, d->kd, d->has_hub);
+    it->bq = malloc((size_t)N * sizeof(double));
+    it->bw = malloc((size_t)N * sizeof(double));
+    it->tmp = malloc((size_t)N * sizeof(double));
+    if (!it->S || !it->T || !it->bq || !it->bw || !it->tmp || SUNContext_Create(NULL, &it->ctx) != 0) {
+        rb_integrator_destroy(it);
+        return rb_error_set(err, RB_ERR_NOMEM, "out of memory (integrator, %d DOFs)", N);
+    }
+    it->y = N_VNew_Serial(2 * N, it->ctx);
+    it->yp = N_VNew_Serial(2 * N, it->ctx);
+    it->ida = IDACreate(it->ctx);
+    it->A = mat_new(it->ctx, it);
+    it->LS = SUNLinSolNewEmpty(it->ctx);
+    if (!it->y || !it->yp || !it->ida || !it->A || !it->LS) {
+        rb_integrator_destroy(it);
+        return rb_error_set(err, RB_ERR_NOMEM, "out of memory (integrator, %d DOFs)", N);
+    }
+    it->LS->content = it;
+    it->LS->ops->gettype = ls_type;
+    it->LS->ops->getid = ls_id;
+    it->LS->ops->initialize = ls_init;
+    it->LS->ops->setup = ls_setup;
+    it->LS->ops->solve = ls_solve;
+    it->LS->ops->free = ls_free;
+
+    double *Y = N_VGetArrayPointer(it->y), *YP = N_VGetArrayPointer(it->yp);
+    memcpy(Y, q0, (size_t)N * sizeof *Y);
+    memcpy(Y + N, w0, (size_t)N * sizeof *Y);
+    memcpy(YP, w0, (size_t)N * sizeof *YP);
+    memcpy(YP + N, a0, (size_t)N * sizeof *YP);
+
+    const rb_sim_options *o = &d->o;
+    int flag = IDASetErrHandlerFn(it->ida, silent_errors, it);
+    if (!flag) flag = IDAInit(it->ida, residual, 0.0, it->y, it->yp);
+    if (!flag) flag = IDASetUserData(it->ida, it);
+    if (!flag) flag = IDASStolerances(it->ida, o->rtol, o->atol);
+    if (!flag) flag = IDASetLinearSolver(it->ida, it->LS, it->A);
+    if (!flag) flag = IDASetJacFn(it->ida, jacobian);
+    /* BDF orders above 2 are not A-stable: the undamped stiff bending and axial modes (eigenvalues
+       on the imaginary axis) would force tiny steps. BDF2 is A-stable and damps them. */
+    if (!flag) flag = IDASetMaxOrd(it->ida, 2);
+    /* The local error test is applied to the coordinates q only (the velocities are flagged
+       "algebraic" for the test, IDASetSuppressAlg): a point-force pluck gives the highest FE
+       modes velocity amplitudes above any useful atol but negligible displacements; testing
+       q lets BDF2 damp them instead of resolving frequencies of 1e5-1e6 rad/s. */
+    if (!flag) {
+        N_Vector id = N_VClone(it->y);
+        if (!id) flag = IDA_MEM_FAIL;
+        else {
+            double *ID = N_VGetArrayPointer(id);
+            for (int i = 0; i < 2 * N; i++) ID[i] = i < N ? 1.0 : 0.0;
+            flag = IDASetId(it->ida, id);
+            if (!flag) flag = IDASetSuppressAlg(it->ida, SUNTRUE);
+            N_VDestroy(id);
+        }
+    }
+    if (!flag) flag = IDASetMaxNumSteps(it->ida, o->max_steps > 0 ? o->max_steps : 500000);
+    if (flag) {
+        rb_status st = rb_error_set(err, RB_ERR_SOLVER, "IDA set-up failed: %s (%s)",
+                                    IDAGetReturnFlagName(flag), it->msg);
+        rb_integrator_destroy(it);
+        return st;
+    }
+    *out = it;
+    return RB_OK;
+}
+
+rb_status rb_integrator_advance(rb_integrator *it, double tout, double *t, double **q, double **w,
+                                double **a, rb_error *err)
+{
+    sunrealtype tret = 0.0;
+    int flag = IDASolve(it->ida, tout, &tret, it->y, it->yp, IDA_NORMAL);
+    *t = tret;
+    double *Y = N_VGetArrayPointer(it->y), *YP = N_VGetArrayPointer(it->yp);
+    *q = Y;
+    *w = Y + it->N;
+    *a = YP + it->N;
+    if (it->nonfinite)
+        return rb_error_set(err, RB_ERR_NONFINITE,
+                            "non-finite value in the state at t = %.9g s: the motion diverged", it->nonfinite_t);
+    if (flag < 0) {
+        sunrealtype tcur = tret;
+        IDAGetCurrentTime(it->ida, &tcur);
+        return rb_error_set(err, RB_ERR_SOLVER, "integration stopped at t = %.9g s: %s%s%s", (double)tcur,
+                            IDAGetReturnFlagName(flag), it->msg[0] ? ": " : "", it->msg);
+    }
+    for (int i = 0; i < 2 * it->N; i++)
+        if (!isfinite(Y[i]))
+            return rb_error_set(err, RB_ERR_NONFINITE, "non-finite value in the state at t = %.9g s", tret);
+    return RB_OK;
+}
+
+void rb_integrator_stats(const rb_integrator *it, rb_sim_stats *st)
+{
+    long v = 0;
+    IDAGetNumSteps(it->ida, &v);
+    st->steps = v;
+    IDAGetNumResEvals(it->ida, &v);
+    st->residual_evals = v;
+    IDAGetNumJacEvals(it->ida, &v);
+    st->jacobian_evals = v;
+    IDAGetNumNonlinSolvIters(it->ida, &v);
+    st->newton_iters = v;
+    IDAGetNumNonlinSolvConvFails(it->ida, &v);
+    st->newton_fails = v;
+    IDAGetNumErrTestFails(it->ida, &v);
+    st->error_test_fails = v;
+    sunrealtype t = 0.0;
+    IDAGetCurrentTime(it->ida, &t);
+    st->t_reached = t;
+}

@@ -1,0 +1,130 @@
+/*
+ * Analytic partial derivatives of the residual R(t, q, w, a) of equations.c, assembled as
+ *   S = ca dR/dq + cb dR/dw + cm dR/da
+ * into a bordered band matrix (beam DOFs node-interleaved in the band, the hub angle as border).
+ * With b = alpha', g = alpha'', D = Mv - Kg:
+ *
+ *   dR/dq:  uu Ku - b^2 Mu      uv -g C_uv      vu g C_vu      vv Kv + b^2 (Kg - Mv)
+ *           hub row: u 2g (Mu u + Ku2) + 2b Mu u' + C_uv v''   v 2g D v + 2b D v' - C_vu u''
+ *   dR/dw:  uv -2b C_uv   vu 2b C_vu
+ *           hub col: u -2 C_uv v' - 2b (Mu u + Ku2)   v 2 C_vu u' - 2b D v
+ *           hub row: u 2b (Mu u + Ku2)   v 2b D v     corner m_a'
+ *   dR/da:  uu Mu   vv Mv   hub col = hub row: u -C_uv v   v C_vu u + Cv   corner I_h + m_a
+ * (the hub angle itself does not appear: its column of dR/dq is zero).
+ */
+#include <string.h>
+
+#include "dynamics/dynamics.h"
+
+static double dot(const double *x, const double *y, int n)
+{
+    double s = 0.0;
+    for (int i = 0; i < n; i++) s += x[i] * y[i];
+    return s;
+}
+
+/* S(beam block, q offset off) += c1*A + c2*B for symmetric bands A, B of the same shape */
+static void add_sym(const rb_dyn *d, rb_bordered *S, int off, double c1, const rb_band *A, double c2,
+                    const rb_band *B)
+{
+    const int n = A->n, kd = A->kd;
+    for (int j = 0; j < n; j++) {
+        const int i0 = j - kd > 0 ? j - kd : 0;
+        for (int i = i0; i <= j; i++) {
+            const size_t k = (size_t)(kd + i - j) + (size_t)j * (kd + 1);
+            const double v = c1 * A->ab[k] + (B ? c2 * B->ab[k] : 0.0);
+            if (v == 0.0) continue;
+            const int bi = d->band_of[off + i], bj = d->band_of[off + j];
+            rb_bordered_add(S, bi, bj, v);
+            if (i != j) rb_bordered_add(S, bj, bi, v);
+        }
+    }
+}
+
+void rb_dyn_to_band(const rb_dyn *d, const double *x, double *xb)
+{
+    for (int i = 0; i < d->nb; i++) xb[d->band_of[i]] = x[i];
+    if (d->has_hub) xb[d->nb] = x[d->oa];
+}
+
+void rb_dyn_from_band(const rb_dyn *d, const double *xb, double *x)
+{
+    for (int i = 0; i < d->nb; i++) x[i] = xb[d->band_of[i]];
+    if (d->has_hub) x[d->oa] = xb[d->nb];
+}
+
+void rb_dyn_partials(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
+                     double ca, double cb, double cm, rb_bordered *S)
+{
+    const rb_fe *fe = d->fe;
+    const int nu = d->nu, nv = d->nv;
+    rb_hub_state h;
+    rb_dyn_hub(d, t, q, w, a, &h);
+    const double b = h.speed, g = h.accel;
+    const double *v = q + d->ov, *vd = w + d->ov, *va = a + d->ov;
+    rb_bordered_zero(S);
+
+    /* transverse block: ca (Kv + b^2 (Kg - Mv)) + cm Mv = ca Kv - ca b^2 D + cm Mv */
+    add_sym(d, S, d->ov, ca, fe->Kv, -ca * b * b, d->D);
+    add_sym(d, S, d->ov, cm, fe->Mv, 0.0, NULL);
+    if (d->has_u) {
+        add_sym(d, S, d->ou, ca, fe->Ku, cm - ca * b * b, fe->Mu);
+        const double cuv = -g * ca - 2.0 * b * cb, cvu = g * ca + 2.0 * b * cb;
+        for (int e = 0; e < fe->n; e++) {
+            int dv[4], du[2];
+            rb_fe_element_dofs(e, dv, du);
+            for (int x = 0; x < 2; x++)
+                for (int y = 0; y < 4; y++) {
+                    if (du[x] < 0 || dv[y] < 0) continue;
+                    const double c = fe->cuv[4 * x + y];
+                    const int bu = d->band_of[d->ou + du[x]], bv = d->band_of[d->ov + dv[y]];
+                    rb_bordered_add(S, bu, bv, cuv * c);
+                    rb_bordered_add(S, bv, bu, cvu * c);
+                }
+        }
+    }
+    if (!d->has_hub) return;
+
+    /* border: transverse parts */
+    double *Dv = d->w1, *Dvd = d->w2, *t3 = d->w3, *t4 = d->w4;
+    rb_band_matvec(d->D, v, Dv);
+    rb_band_matvec(d->D, vd, Dvd);
+    double m_a = fe->Ib + dot(v, Dv, nv), mdot = 2.0 * dot(vd, Dv, nv);
+    /* C_vu u' and C_vu u (zero without the axial field) */
+    if (d->has_u) {
+        rb_fe_cvu_apply(fe, w + d->ou, t3);
+        rb_fe_cvu_apply(fe, q + d->ou, t4);
+    } else {
+        memset(t3, 0, (size_t)nv * sizeof *t3);
+        memset(t4, 0, (size_t)nv * sizeof *t4);
+    }
+    for (int i = 0; i < nv; i++) {
+        const int bi = d->band_of[d->ov + i];
+        const double mcol = t4[i] + fe->Cv[i];
+        S->col[bi] += cb * (2.0 * t3[i] - 2.0 * b * Dv[i]) + cm * mcol;
+        S->row[bi] += ca * (2.0 * g * Dv[i] + 2.0 * b * Dvd[i]) + cb * 2.0 * b * Dv[i] + cm * mcol;
+    }
+    if (d->has_u) {
+        const double *u = q + d->ou, *ud = w + d->ou, *ua = a + d->ou;
+        /* - C_vu u'' in the transverse part of the hub row */
+        rb_fe_cvu_apply(fe, ua, t3);
+        for (int i = 0; i < nv; i++) S->row[d->band_of[d->ov + i]] -= ca * t3[i];
+        double *Mu_u = d->w1, *Mu_ud = d->w2; /* reuse: transverse work is done */
+        rb_band_matvec(fe->Mu, u, Mu_u);
+        rb_band_matvec(fe->Mu, ud, Mu_ud);
+        m_a += dot(u, Mu_u, nu) + 2.0 * dot(fe->Ku2, u, nu);
+        mdot += 2.0 * dot(ud, Mu_u, nu) + 2.0 * dot(fe->Ku2, ud, nu);
+        double *Cv_v = d->w3, *Cv_vd = d->w4;
+        rb_fe_cuv_apply(fe, v, Cv_v);
+        rb_fe_cuv_apply(fe, vd, Cv_vd);
+        for (int i = 0; i < nu; i++) {
+            const int bi = d->band_of[d->ou + i];
+            const double p = Mu_u[i] + fe->Ku2[i];
+            S->col[bi] += cb * (-2.0 * Cv_vd[i] - 2.0 * b * p) - cm * Cv_v[i];
+            S->row[bi] += ca * (2.0 * g * p + 2.0 * b * Mu_ud[i]) + cb * 2.0 * b * p - cm * Cv_v[i];
+        }
+        rb_fe_cuv_apply(fe, va, Cv_v); /* C_uv v'' */
+        for (int i = 0; i < nu; i++) S->row[d->band_of[d->ou + i]] += ca * Cv_v[i];
+    }
+    S->corner += cb * mdot + cm * (fe->Ih + m_a);
+}
