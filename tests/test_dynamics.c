@@ -1,0 +1,498 @@
+/*
+ * Time-domain models against independent references:
+ *  - bordered band solver against dense LAPACK; analytic Jacobian against central differences;
+ *  - static pluck shape against the cantilever formula v = d x^2 (3L - x) / (2 L^3), root
+ *    reactions against S0 = -P, M0 = P L;
+ *  - free, unforced hub: the Hamiltonian and the angular momentum stay constant;
+ *  - free vibration at constant speed (clamped and free hub, simplified and full) has the
+ *    frequency of the modal solver;
+ *  - Kane et al. spin-up: the unstiffened linear model diverges, the simplified and full models
+ *    stay bounded and agree, results converge under mesh and tolerance refinement;
+ *  - rigid limit: a very stiff beam under constant torque follows alpha'' = tau / (I_h + I_b);
+ *  - a run that cannot go on stops with RB_ERR_SOLVER, the time reached, and its rows.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dynamics/dynamics.h"
+#include "fe/assembly.h"
+#include "linalg/bordered.h"
+#include "rotbeam.h"
+
+/* ---- helpers --------------------------------------------------------------------------- */
+
+typedef struct trace {
+    int n, cap;
+    rb_sample *s;
+} trace;
+
+static int record(void *user, const rb_sample *s)
+{
+    trace *tr = user;
+    if (tr->n == tr->cap) {
+        tr->cap = tr->cap ? 2 * tr->cap : 1024;
+        tr->s = realloc(tr->s, (size_t)tr->cap * sizeof *tr->s);
+        assert_non_null(tr->s);
+    }
+    tr->s[tr->n++] = *s;
+    return 0;
+}
+
+static rb_status run(const rb_params *p, const rb_sim_options *o, trace *tr, rb_error *err)
+{
+    rb_sim *s = NULL;
+    rb_status st = rb_sim_create(p, o, &s, err);
+    if (st != RB_OK) return st;
+    st = rb_sim_run(s, record, tr, NULL, NULL, err);
+    rb_sim_destroy(s);
+    return st;
+}
+
+static void run_ok(const rb_params *p, const rb_sim_options *o, trace *tr)
+{
+    rb_error err;
+    if (run(p, o, tr, &err) != RB_OK) fail_msg("simulation failed: %s", err.message);
+}
+
+static rb_params kane_beam(int n)
+{
+    /* Kane, Ryan & Banerjee: L = 10 m, rho A = 1.2 kg/m, EI = 1.4e4 N m^2, EA = 2.8e7 N, R = 0 */
+    rb_params p;
+    rb_params_default(&p);
+    p.beam.length = 10.0;
+    p.beam.density = 3000.0;
+    p.beam.area = 4e-4;
+    p.beam.youngs_modulus = 7e10;
+    p.beam.second_moment = 2e-7;
+    p.hub.radius = 0.0;
+    p.elements = n;
+    return p;
+}
+
+/* frequency from upward zero crossings of the tip deflection (linear interpolation) */
+static double crossing_frequency(const trace *tr, double t_from)
+{
+    double first = -1, last = -1;
+    int count = 0;
+    for (int i = 1; i < tr->n; i++) {
+        const double a = tr->s[i - 1].tip_deflection, b = tr->s[i].tip_deflection;
+        if (tr->s[i].t < t_from || !(a < 0 && b >= 0)) continue;
+        const double tc = tr->s[i - 1].t + (tr->s[i].t - tr->s[i - 1].t) * (-a) / (b - a);
+        if (first < 0) first = tc;
+        else count++;
+        last = tc;
+    }
+    if (count < 3) fail_msg("only %d periods seen", count);
+    return 2 * M_PI * count / (last - first);
+}
+
+/* ---- linear algebra and Jacobian --------------------------------------------------------- */
+
+static void test_bordered_solver(void **state)
+{
+    (void)state;
+    for (int border = 0; border < 2; border++) {
+        const int nb = 23, kd = 3, N = nb + border;
+        rb_bordered *m = rb_bordered_create(nb, kd, border);
+        double *A = calloc((size_t)N * N, sizeof *A), x[24], b[24], y[24];
+        for (int i = 0; i < nb; i++)
+            for (int j = 0; j < nb; j++)
+                if (abs(i - j) <= kd) {
+                    const double v = (i == j ? 10.0 : 0.0) + sin(1.0 + i + 3.0 * j);
+                    rb_bordered_add(m, i, j, v);
+                    A[i * N + j] = v;
+                }
+        if (border) {
+            for (int i = 0; i < nb; i++) {
+                m->col[i] = A[i * N + nb] = cos(0.3 * i);
+                m->row[i] = A[nb * N + i] = sin(0.7 * i + 1);
+            }
+            m->corner = A[nb * N + nb] = 3.0;
+        }
+        for (int i = 0; i < N; i++) x[i] = b[i] = 1.0 + 0.1 * i;
+        rb_bordered_matvec(m, x, y);
+        for (int i = 0; i < N; i++) {
+            double s = 0;
+            for (int j = 0; j < N; j++) s += A[i * N + j] * x[j];
+            assert_true(fabs(s - y[i]) < 1e-12 * (1 + fabs(s)));
+        }
+        assert_int_equal(rb_bordered_factor(m), 0);
+        assert_int_equal(rb_bordered_solve(m, x), 0);
+        lapack_int ipiv[24];
+        assert_int_equal(LAPACKE_dgesv(LAPACK_ROW_MAJOR, N, 1, A, N, ipiv, b, 1), 0);
+        for (int i = 0; i < N; i++) assert_true(fabs(x[i] - b[i]) < 1e-12 * (1 + fabs(b[i])));
+        free(A);
+        rb_bordered_destroy(m);
+    }
+}
+
+static void test_jacobian_against_differences(void **state)
+{
+    (void)state;
+    rb_params p;
+    rb_params_default(&p);
+    p.elements = 4;
+    p.beam.youngs_modulus = 2e4; /* comparable magnitudes keep the difference quotients clean */
+    p.beam.area = 1e-2;
+    rb_fe *fe = NULL;
+    assert_int_equal(rb_fe_create(&p, &fe, NULL), RB_OK);
+    for (int model = 0; model < 3; model++)
+        for (int prof = 0; prof < 3; prof++) {
+            rb_sim_options o;
+            rb_sim_options_default(&o);
+            o.model = (rb_dyn_model)model;
+            o.profile = (rb_motion_profile)prof;
+            o.speed = 2.0;
+            o.spinup_time = 3.0;
+            o.torque = 1.0;
+            rb_dyn *d = NULL;
+            assert_int_equal(rb_dyn_create(fe, &o, &d, NULL), RB_OK);
+            const int N = d->N;
+            double q[32], w[32], a[32], r0[32], r1[32], x[32], y[32], xb[32], yb[32];
+            for (int i = 0; i < N; i++) {
+                q[i] = 1e-2 * sin(i + 1.0);
+                w[i] = 0.3 * cos(2.0 * i + 0.5);
+                a[i] = 0.7 * sin(3.0 * i);
+            }
+            const double t = 1.3;
+            rb_bordered *S = rb_bordered_create(d->nb, d->kd, d->has_hub);
+            for (int which = 0; which < 3; which++) {
+                rb_dyn_partials(d, t, q, w, a, which == 0, which == 1, which == 2, S);
+                for (int j = 0; j < N; j++) {
+                    double *z = which == 0 ? q : which == 1 ? w : a;
+                    const double h = 1e-6 * fmax(1.0, fabs(z[j])), keep = z[j];
+                    z[j] = keep + h;
+                    rb_dyn_residual(d, t, q, w, a, r1, NULL);
+                    z[j] = keep - h;
+                    rb_dyn_residual(d, t, q, w, a, r0, NULL);
+                    z[j] = keep;
+                    for (int i = 0; i < N; i++) x[i] = i == j;
+                    rb_dyn_to_band(d, x, xb);
+                    rb_bordered_matvec(S, xb, yb);
+                    rb_dyn_from_band(d, yb, y);
+                    for (int i = 0; i < N; i++) {
+                        const double fd = (r1[i] - r0[i]) / (2 * h);
+                        if (!(fabs(fd - y[i]) <= 1e-5 * (1e-3 + fabs(fd))))
+                            fail_msg("model %d profile %d partial %d (%d,%d): difference %g, analytic %g", model,
+                                     prof, which, i, j, fd, y[i]);
+                    }
+                }
+            }
+            rb_bordered_destroy(S);
+            rb_dyn_destroy(d);
+        }
+    rb_fe_destroy(fe);
+}
+
+/* ---- statics and reactions --------------------------------------------------------------- */
+
+static void test_static_pluck_shape(void **state)
+{
+    (void)state;
+    rb_params p;
+    rb_params_default(&p);
+    p.elements = 7;
+    rb_fe *fe = NULL;
+    assert_int_equal(rb_fe_create(&p, &fe, NULL), RB_OK);
+    rb_sim_options o;
+    rb_sim_options_default(&o);
+    o.model = RB_MODEL_FULL;
+    o.speed = 0.0;
+    o.tip_deflection = 0.02;
+    rb_dyn *d = NULL;
+    assert_int_equal(rb_dyn_create(fe, &o, &d, NULL), RB_OK);
+    double q[64], w[64], a[64];
+    assert_int_equal(rb_dyn_initial_state(d, q, w, a, NULL), RB_OK);
+    const double L = fe->L, dtip = o.tip_deflection;
+    for (int k = 1; k <= fe->n; k++) {
+        const double x = k * fe->l;
+        const double v = dtip * x * x * (3 * L - x) / (2 * L * L * L);
+        const double th = dtip * (6 * L * x - 3 * x * x) / (2 * L * L * L);
+        assert_true(fabs(q[d->ov + 2 * (k - 1)] - v) < 1e-13);
+        assert_true(fabs(q[d->ov + 2 * (k - 1) + 1] - th) < 1e-12);
+    }
+    /* released from rest: reactions of the static tip force P = 3 EI d / L^3 */
+    for (int i = 0; i < d->N; i++) a[i] = 0.0;
+    double S0, M0;
+    rb_dyn_root_forces(d, 0.0, q, w, a, &S0, &M0);
+    const double P = 3 * fe->EI * dtip / (L * L * L);
+    assert_true(fabs(S0 + P) < 1e-12 * P);
+    assert_true(fabs(M0 - P * L) < 1e-12 * P * L);
+    rb_dyn_destroy(d);
+    rb_fe_destroy(fe);
+}
+
+/* ---- conservation laws -------------------------------------------------------------------- */
+
+static void test_free_hub_conservation(void **state)
+{
+    (void)state;
+    for (int model = 0; model < 2; model++) {
+        rb_params p;
+        rb_params_default(&p);
+        p.elements = 8;
+        rb_sim_options o;
+        rb_sim_options_default(&o);
+        o.model = (rb_dyn_model)model;
+        o.profile = RB_MOTION_TORQUE;
+        o.torque = 0.0;
+        o.speed = 3.0;
+        o.tip_deflection = 0.01;
+        o.duration = 2.0;
+        o.step = 0.01;
+        o.rtol = 1e-7;
+        o.atol = 1e-9;
+        trace tr = {0};
+        run_ok(&p, &o, &tr);
+        /* scale of the vibration energy: (1/2) P d with P the static tip force */
+        const double EI = p.beam.youngs_modulus * p.beam.second_moment, L = p.beam.length;
+        const double evib = 0.5 * 3 * EI * o.tip_deflection * o.tip_deflection / (L * L * L);
+        double dE = 0, dH = 0, swing = 0;
+        for (int i = 0; i < tr.n; i++) {
+            dE = fmax(dE, fabs(tr.s[i].energy - tr.s[0].energy));
+            dH = fmax(dH, fabs(tr.s[i].angular_momentum - tr.s[0].angular_momentum));
+            swing = fmax(swing, fabs(tr.s[i].hub_speed - o.speed));
+        }
+        if (!(dE < 1e-4 * evib)) fail_msg("model %d: energy drift %g J (vibration energy %g J)", model, dE, evib);
+        if (!(dH < 1e-10 * fabs(tr.s[0].angular_momentum))) fail_msg("model %d: momentum drift %g", model, dH);
+        assert_true(swing > 1e-4); /* the hub really exchanged momentum with the beam */
+        free(tr.s);
+    }
+}
+
+/* ---- free vibration frequency against the modal solver ---------------------------------- */
+
+static void test_pluck_frequency_matches_modes(void **state)
+{
+    (void)state;
+    const struct {
+        rb_dyn_model model;
+        rb_motion_profile profile;
+        rb_hub_bc hub;
+        rb_modal_model modal;
+    } cases[] = {
+        {RB_MODEL_SIMPLIFIED, RB_MOTION_CONSTANT, RB_HUB_CLAMPED, RB_MODAL_SIMPLIFIED},
+        {RB_MODEL_FULL, RB_MOTION_CONSTANT, RB_HUB_CLAMPED, RB_MODAL_FULL},
+        {RB_MODEL_SIMPLIFIED, RB_MOTION_TORQUE, RB_HUB_FREE, RB_MODAL_SIMPLIFIED},
+        {RB_MODEL_FULL, RB_MOTION_TORQUE, RB_HUB_FREE, RB_MODAL_FULL},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        rb_params p;
+        rb_params_default(&p);
+        p.elements = 10;
+        const double W = 3.0;
+        rb_modal_options mo = {cases[c].hub, RB_PLANE_INPLANE, cases[c].modal, 1};
+        rb_modal *m = NULL;
+        double w1;
+        assert_int_equal(rb_modal_create(&p, &mo, &m, NULL), RB_OK);
+        assert_int_equal(rb_modal_solve(m, W, &w1, NULL, NULL, NULL), RB_OK);
+        rb_modal_destroy(m);
+        rb_sim_options o;
+        rb_sim_options_default(&o);
+        o.model = cases[c].model;
+        o.profile = cases[c].profile;
+        o.speed = W;
+        o.tip_deflection = 1e-3; /* small: linear regime */
+        o.duration = 15 * 2 * M_PI / w1;
+        o.step = 2 * M_PI / w1 / 200;
+        o.rtol = 1e-7;
+        o.atol = 1e-9;
+        trace tr = {0};
+        run_ok(&p, &o, &tr);
+        const double f = crossing_frequency(&tr, 0.0);
+        if (!(fabs(f - w1) < 1e-3 * w1)) fail_msg("case %zu: simulated %.8g rad/s, modal %.8g rad/s", c, f, w1);
+        free(tr.s);
+    }
+}
+
+/* ---- Kane et al. spin-up ------------------------------------------------------------------- */
+
+static double max_abs_tip(const trace *tr)
+{
+    double m = 0;
+    for (int i = 0; i < tr->n; i++) m = fmax(m, fabs(tr->s[i].tip_deflection));
+    return m;
+}
+
+static double max_tip_difference(const trace *a, const trace *b)
+{
+    assert_int_equal(a->n, b->n);
+    double m = 0;
+    for (int i = 0; i < a->n; i++) m = fmax(m, fabs(a->s[i].tip_deflection - b->s[i].tip_deflection));
+    return m;
+}
+
+static void kane_options(rb_sim_options *o, rb_dyn_model model, double rtol)
+{
+    rb_sim_options_default(o);
+    o->model = model;
+    o->profile = RB_MOTION_SPINUP;
+    o->speed = 6.0;
+    o->spinup_time = 15.0;
+    o->duration = 20.0;
+    o->step = 0.05;
+    o->rtol = rtol;
+    o->atol = 1e-9;
+}
+
+static void test_kane_spinup(void **state)
+{
+    (void)state;
+    rb_params p = kane_beam(12);
+    rb_sim_options o;
+    trace full = {0}, simp = {0}, lin = {0};
+    kane_options(&o, RB_MODEL_FULL, 1e-7);
+    run_ok(&p, &o, &full);
+    kane_options(&o, RB_MODEL_SIMPLIFIED, 1e-7);
+    run_ok(&p, &o, &simp);
+    kane_options(&o, RB_MODEL_LINEAR, 1e-7);
+    rb_error err;
+    rb_status st = run(&p, &o, &lin, &err); /* may stop on overflow: either way it diverges */
+    const double lin_max = st == RB_OK ? max_abs_tip(&lin) : INFINITY;
+    const double fmax_ = max_abs_tip(&full), smax = max_abs_tip(&simp);
+    if (!(lin_max > 100.0)) fail_msg("linear model stayed bounded: %g m", lin_max);
+    if (!(fmax_ < 1.0 && smax < 1.0 && fmax_ > 0.1)) fail_msg("stiffened tips: full %g m, simplified %g m", fmax_, smax);
+    /* the tip lags during the spin-up */
+    assert_true(full.s[(int)(8.0 / 0.05)].tip_deflection < 0);
+    const double diff = max_tip_difference(&full, &simp);
+    if (!(diff < 0.01 * fmax_)) fail_msg("full and simplified differ by %g m (peak %g m)", diff, fmax_);
+    free(full.s);
+    free(simp.s);
+    free(lin.s);
+}
+
+static void test_kane_convergence(void **state)
+{
+    (void)state;
+    rb_sim_options o;
+    /* mesh: n = 3, 6, 12 against n = 24 (simplified model) */
+    const int ns[3] = {3, 6, 12};
+    trace ref = {0};
+    rb_params p = kane_beam(24);
+    kane_options(&o, RB_MODEL_SIMPLIFIED, 1e-8);
+    run_ok(&p, &o, &ref);
+    double e[3];
+    for (int i = 0; i < 3; i++) {
+        trace tr = {0};
+        p = kane_beam(ns[i]);
+        run_ok(&p, &o, &tr);
+        e[i] = max_tip_difference(&tr, &ref);
+        free(tr.s);
+    }
+    if (!(e[1] < 0.5 * e[0] && e[2] < 0.5 * e[1])) fail_msg("mesh errors %g %g %g", e[0], e[1], e[2]);
+    /* tolerance: rtol = 1e-4, 1e-5, 1e-6 against 1e-9 (n = 8, full model) */
+    p = kane_beam(8);
+    trace tref = {0};
+    kane_options(&o, RB_MODEL_FULL, 1e-9);
+    run_ok(&p, &o, &tref);
+    const double tols[3] = {1e-4, 1e-5, 1e-6};
+    double et[3];
+    for (int i = 0; i < 3; i++) {
+        trace tr = {0};
+        kane_options(&o, RB_MODEL_FULL, tols[i]);
+        run_ok(&p, &o, &tr);
+        et[i] = max_tip_difference(&tr, &tref);
+        free(tr.s);
+    }
+    if (!(et[1] < et[0] && et[2] < et[1] && et[2] < 1e-3)) fail_msg("tolerance errors %g %g %g", et[0], et[1], et[2]);
+    free(ref.s);
+    free(tref.s);
+}
+
+/* ---- rigid limit and failures --------------------------------------------------------------- */
+
+static void test_rigid_limit(void **state)
+{
+    (void)state;
+    for (int model = 0; model < 2; model++) {
+        rb_params p;
+        rb_params_default(&p);
+        p.beam.youngs_modulus *= 1e6;
+        p.elements = 6;
+        rb_sim_options o;
+        rb_sim_options_default(&o);
+        o.model = (rb_dyn_model)model;
+        o.profile = RB_MOTION_TORQUE;
+        o.speed = 0.0;
+        o.torque = 2.5;
+        o.duration = 2.0;
+        o.step = 0.1;
+        o.rtol = 1e-9;
+        o.atol = 1e-12;
+        trace tr = {0};
+        run_ok(&p, &o, &tr);
+        const double rhoA = p.beam.density * p.beam.area, R = p.hub.radius, L = p.beam.length;
+        const double J = p.hub.inertia + rhoA * (pow(R + L, 3) - pow(R, 3)) / 3;
+        const rb_sample *end = &tr.s[tr.n - 1];
+        const double want = 0.5 * o.torque / J * end->t * end->t;
+        if (!(fabs(end->hub_angle - want) < 1e-5 * want)) fail_msg("rigid limit: %.10g rad, want %.10g", end->hub_angle, want);
+        assert_true(fabs(end->hub_speed - o.torque / J * end->t) < 1e-5 * o.torque / J * end->t);
+        free(tr.s);
+    }
+}
+
+static void test_torque_table_and_failure(void **state)
+{
+    (void)state;
+    rb_params p;
+    rb_params_default(&p);
+    p.elements = 4;
+    rb_sim_options o;
+    rb_sim_options_default(&o);
+    o.profile = RB_MOTION_TORQUE;
+    o.model = RB_MODEL_SIMPLIFIED;
+    o.speed = 0.0;
+    o.duration = 3.0;
+    o.step = 0.5;
+    const double tt[3] = {0.0, 1.0, 2.0}, tv[3] = {0.0, 4.0, 4.0};
+    o.torque_t = tt;
+    o.torque_v = tv;
+    o.torque_n = 3;
+    trace tr = {0};
+    run_ok(&p, &o, &tr);
+    assert_int_equal(tr.n, 7);
+    assert_true(fabs(tr.s[1].hub_torque - 2.0) < 1e-14); /* interpolated at t = 0.5 */
+    assert_true(fabs(tr.s[6].hub_torque - 4.0) < 1e-14); /* held after the table */
+    free(tr.s);
+    /* a decreasing time is rejected */
+    const double bad[3] = {0.0, 2.0, 1.0};
+    o.torque_t = bad;
+    rb_sim *s = NULL;
+    rb_error err;
+    assert_int_equal(rb_sim_create(&p, &o, &s, &err), RB_ERR_INVALID);
+    assert_non_null(strstr(err.message, "increasing"));
+    /* too few steps allowed: stops with the time reached and keeps its rows */
+    o.torque_t = NULL;
+    o.torque = 1.0;
+    o.max_steps = 5;
+    o.tip_deflection = 0.01;
+    memset(&tr, 0, sizeof tr);
+    assert_int_equal(run(&p, &o, &tr, &err), RB_ERR_SOLVER);
+    assert_non_null(strstr(err.message, "t = "));
+    assert_true(tr.n >= 1);
+    free(tr.s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bordered_solver),
+        cmocka_unit_test(test_jacobian_against_differences),
+        cmocka_unit_test(test_static_pluck_shape),
+        cmocka_unit_test(test_free_hub_conservation),
+        cmocka_unit_test(test_pluck_frequency_matches_modes),
+        cmocka_unit_test(test_kane_spinup),
+        cmocka_unit_test(test_kane_convergence),
+        cmocka_unit_test(test_rigid_limit),
+        cmocka_unit_test(test_torque_table_and_failure),
+    };
+    return cmocka_run_group_tests_name("dynamics", tests, NULL, NULL);
+}
