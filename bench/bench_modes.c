@@ -57,8 +57,8 @@ int main(int argc, char **argv)
     for (int i = 0; i < NSPEEDS; i++) speeds[i] = 4.5 * i / (NSPEEDS - 1);
     printf("rotbeam %s modal benchmark: %d speeds x %d modes, in-plane, clamped hub (Table 1 beam)\n",
            rb_version(), NSPEEDS, COUNT);
-    printf("%6s %6s %12s %12s %10s %14s %14s %12s\n", "n", "dofs", "band_s", "dense_s", "ratio",
-           "band_bytes", "dense_bytes", "max_rel_diff");
+    printf("%6s %6s %10s %12s %10s %12s %12s %12s %11s %11s\n", "n", "dofs", "band_s", "dense_s", "ratio",
+           "band_bytes", "dense_bytes", "max_rel_diff", "band_err1", "dense_err1");
     for (int im = 0; im < nmesh; im++) {
         rb_params p;
         rb_params_default(&p);
@@ -84,8 +84,13 @@ int main(int argc, char **argv)
         lapack_int *ifail = malloc((size_t)n * sizeof *ifail);
         const double budget = quick ? 5.0 : 30.0;
         openblas_set_num_threads(2); /* dense path: both cores of the benchmark machine */
-        double maxdiff = 0.0;
+        double maxdiff = 0.0, dense_err0 = NAN;
         int done = 0;
+        /* exact first frequency at rest (clamped-free root 1.8751...): both solvers' error */
+        const double beta1 = 1.8751040687119611, exact0 = beta1 * beta1 / rb_params_time_scale(&p);
+        rb_mode_point first;
+        rb_campbell_get(c, 0, 0, &first);
+        const double band_err0 = fabs(first.omega - exact0) / exact0;
         const double t1 = now();
         for (int s = 0; s < NSPEEDS; s++) {
             /* spread the sampled speeds over the whole range */
@@ -94,6 +99,7 @@ int main(int argc, char **argv)
                 fprintf(stderr, "bench_modes: dsygvx failed\n");
                 return 1;
             }
+            if (is == 0) dense_err0 = fabs(sqrt(w[0]) - exact0) / exact0;
             for (int k = 0; k < COUNT; k++) {
                 rb_mode_point pt;
                 rb_campbell_get(c, is, k, &pt);
@@ -105,8 +111,9 @@ int main(int argc, char **argv)
         const double tdense = (now() - t1) / done * NSPEEDS;
         const double band_bytes = 3.0 * 4 * n * sizeof(double) + 2.0 * n * sizeof(double);
         const double dense_bytes = 2.0 * n * (double)n * sizeof(double);
-        printf("%6d %6d %12.4f %12.4f%s %9.1fx %14.0f %14.0f %12.2e\n", meshes[im], n, tband, tdense,
-               done < NSPEEDS ? "*" : " ", tdense / tband, band_bytes, dense_bytes, maxdiff);
+        printf("%6d %6d %10.4f %12.4f%s %9.1fx %12.0f %12.0f %12.2e %11.2e %11.2e\n", meshes[im], n, tband,
+               tdense, done < NSPEEDS ? "*" : " ", tdense / tband, band_bytes, dense_bytes, maxdiff, band_err0,
+               dense_err0);
         fflush(stdout);
         free(K);
         free(M);
@@ -116,5 +123,7 @@ int main(int argc, char **argv)
         rb_campbell_destroy(c);
     }
     printf("* dense time extrapolated from the speeds that fit in the time budget\n");
+    printf("band_err1/dense_err1: relative error of the first frequency at rest against the exact\n"
+           "clamped-free value 1.8751^2/T (discretisation error plus solver round-off)\n");
     return 0;
 }

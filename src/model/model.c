@@ -1,0 +1,665 @@
+/*
+ * The model: key values (Table 1 defaults), INI model files and "section.key=value" overrides.
+ *
+ * File syntax (parsed with inih, driven by a reader of our own that keeps inih's Debian build
+ * from silently continuing indented lines, cutting long lines or skipping empty unknown
+ * sections; see "model files" below):
+ *   - "[section]" headers, "key = value" lines, blank lines;
+ *   - comment lines start with ';' or '#'; a value may be followed by "; comment";
+ *   - leading/trailing whitespace and indentation are ignored, there are no continuation lines;
+ *   - names are case-sensitive lower case, every key must be under a known section header;
+ *   - a line holds at most RB_MODEL_LINE_MAX characters (without the line end);
+ *   - a key may appear only once per file (a duplicate is an error: it is almost always a
+ *     forgotten earlier line); across files and --set assignments the later one wins.
+ * A failed read or set leaves the model as it was.
+ */
+#include <errno.h>
+#include <ini.h>
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "model/keys.h"
+#include "rotbeam.h"
+
+#define RB_MODEL_LINE_MAX 200
+#define RB_WHERE_SIZE 256
+
+struct rb_model {
+    rb_model_values values;
+    bool set[RB_KEY_COUNT];                  /* explicitly assigned (not the default) */
+    char where[RB_KEY_COUNT][RB_WHERE_SIZE]; /* "model.ini:3" of the last assignment */
+};
+
+/* ---- small string helpers ---------------------------------------------------------------- */
+
+static bool is_space(char c)
+{
+    return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
+}
+
+static const char *skip_space(const char *s)
+{
+    while (is_space(*s))
+        s++;
+    return s;
+}
+
+/* Trims s in place (leading and trailing whitespace) and returns the trimmed start. */
+static char *trim(char *s)
+{
+    s = (char *)skip_space(s);
+    size_t n = strlen(s);
+    while (n > 0 && is_space(s[n - 1]))
+        s[--n] = '\0';
+    return s;
+}
+
+/* Length of s without trailing whitespace. */
+static int trimmed_length(const char *s)
+{
+    size_t n = strlen(s);
+    while (n > 0 && is_space(s[n - 1]))
+        n--;
+    return n > INT_MAX ? INT_MAX : (int)n;
+}
+
+/* Keeps err->message on one line whatever the caller's strings hold; returns s. */
+static rb_status one_line(rb_error *err, rb_status s)
+{
+    if (err && s != RB_OK) {
+        for (char *c = err->message; *c; c++) {
+            if ((unsigned char)*c < 0x20 || *c == 0x7f)
+                *c = ' ';
+        }
+    }
+    return s;
+}
+
+/* "origin:line: " (line > 0), "origin: " or "" (no origin). */
+static void format_prefix(char *buf, size_t size, const char *origin, int line)
+{
+    if (!origin || !origin[0]) {
+        if (line > 0)
+            snprintf(buf, size, "line %d: ", line);
+        else if (size > 0)
+            buf[0] = '\0';
+        return;
+    }
+    if (line > 0)
+        snprintf(buf, size, "%s:%d: ", origin, line);
+    else
+        snprintf(buf, size, "%s: ", origin);
+}
+
+/* "origin:line" or "origin", as recorded for conflict messages. */
+static void format_where(char *buf, size_t size, const char *origin, int line)
+{
+    const char *o = origin && origin[0] ? origin : "(unknown origin)";
+    if (line > 0)
+        snprintf(buf, size, "%s:%d", o, line);
+    else
+        snprintf(buf, size, "%s", o);
+}
+
+/* ---- create / destroy --------------------------------------------------------------------- */
+
+rb_status rb_model_create(rb_model **out, rb_error *err)
+{
+    if (!out)
+        return rb_error_set(err, RB_ERR_INVALID, "rb_model_create: out is NULL");
+    *out = NULL;
+    rb_model *m = calloc(1, sizeof *m);
+    if (!m)
+        return rb_error_set(err, RB_ERR_NOMEM, "rb_model_create: out of memory");
+    rb_key_defaults(&m->values);
+    *out = m;
+    rb_error_clear(err);
+    return RB_OK;
+}
+
+void rb_model_destroy(rb_model *m) { free(m); }
+
+/* ---- value parsing ------------------------------------------------------------------------- */
+
+typedef enum value_problem {
+    VALUE_OK,
+    VALUE_MISSING,
+    VALUE_NOT_NUMBER,
+    VALUE_NOT_INTEGER,
+    VALUE_NOT_FINITE,
+    VALUE_UNREPRESENTABLE, /* strtod/strtol ERANGE */
+    VALUE_OUT_OF_RANGE
+} value_problem;
+
+static const char *problem_text(value_problem p)
+{
+    switch (p) {
+    case VALUE_OK:
+        return "ok";
+    case VALUE_MISSING:
+        return "missing value";
+    case VALUE_NOT_NUMBER:
+        return "not a number";
+    case VALUE_NOT_INTEGER:
+        return "not an integer";
+    case VALUE_NOT_FINITE:
+        return "not a finite number";
+    case VALUE_UNREPRESENTABLE:
+        return "out of range (not representable as a double)";
+    case VALUE_OUT_OF_RANGE:
+        return "out of range";
+    }
+    return "invalid value";
+}
+
+static rb_status problem_status(value_problem p)
+{
+    switch (p) {
+    case VALUE_MISSING:
+    case VALUE_NOT_NUMBER:
+    case VALUE_NOT_INTEGER:
+        return RB_ERR_INVALID;
+    default:
+        return RB_ERR_RANGE;
+    }
+}
+
+/* Whole-text decimal integer (trailing whitespace allowed). */
+static value_problem parse_int(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (end == s || *skip_space(end) != '\0') {
+        (void)strtod(s, &end); /* "2.5" is a number, just not an integer */
+        bool is_number = end != s && *skip_space(end) == '\0';
+        return is_number ? VALUE_NOT_INTEGER : VALUE_NOT_NUMBER;
+    }
+    if (errno == ERANGE)
+        return VALUE_UNREPRESENTABLE;
+    *out = (double)v;
+    return VALUE_OK;
+}
+
+/* Whole-text floating-point number (trailing whitespace allowed). */
+static value_problem parse_double(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *skip_space(end) != '\0')
+        return VALUE_NOT_NUMBER;
+    if (errno == ERANGE)
+        return VALUE_UNREPRESENTABLE; /* overflow, or underflow to zero or a subnormal */
+    if (!isfinite(v))
+        return VALUE_NOT_FINITE; /* "inf", "nan" written out */
+    *out = v + 0.0;              /* -0 becomes +0 */
+    return VALUE_OK;
+}
+
+/* Parses text (leading whitespace already skipped) as a value of key k and range-checks it. */
+static value_problem parse_value(const rb_key_def *k, const char *text, double *out)
+{
+    if (*text == '\0')
+        return VALUE_MISSING;
+    double v = 0.0;
+    value_problem p = k->type == RB_KEY_INT ? parse_int(text, &v) : parse_double(text, &v);
+    if (p != VALUE_OK)
+        return p;
+    if (!rb_key_in_range(k, v))
+        return VALUE_OUT_OF_RANGE;
+    *out = v;
+    return VALUE_OK;
+}
+
+static rb_status value_error(rb_error *err, const char *prefix, const rb_key_def *k,
+                             const char *text, value_problem p)
+{
+    char accepted[128];
+    rb_key_accepted(k, accepted, sizeof accepted);
+    if (p == VALUE_MISSING)
+        return rb_error_set(err, problem_status(p), "%s%s.%s: missing value, accepted: %s", prefix,
+                            k->section, k->key, accepted);
+    return rb_error_set(err, problem_status(p), "%s%s.%s = %.*s: %s, accepted: %s", prefix,
+                        k->section, k->key, trimmed_length(text), text, problem_text(p), accepted);
+}
+
+/* ---- width/height versus area/second_moment ----------------------------------------------- */
+
+static bool is_section_size(rb_key_id id)
+{
+    return id == RB_KEY_BEAM_AREA || id == RB_KEY_BEAM_SECOND_MOMENT;
+}
+static bool is_section_side(rb_key_id id)
+{
+    return id == RB_KEY_BEAM_WIDTH || id == RB_KEY_BEAM_HEIGHT;
+}
+
+/* The explicitly set key that excludes `id`, or RB_KEY_COUNT when there is none. */
+static rb_key_id conflicting_key(const rb_model *m, rb_key_id id)
+{
+    static const rb_key_id sizes[] = {RB_KEY_BEAM_AREA, RB_KEY_BEAM_SECOND_MOMENT};
+    static const rb_key_id sides[] = {RB_KEY_BEAM_WIDTH, RB_KEY_BEAM_HEIGHT};
+    const rb_key_id *other = is_section_size(id) ? sides : is_section_side(id) ? sizes : NULL;
+    for (int i = 0; other && i < 2; i++) {
+        if (m->set[other[i]])
+            return other[i];
+    }
+    return RB_KEY_COUNT;
+}
+
+static rb_status conflict_error(rb_error *err, const char *prefix, const rb_model *m,
+                                const rb_key_def *k, const char *text, rb_key_id other)
+{
+    const rb_key_def *o = rb_key_get(other);
+    return rb_error_set(err, RB_ERR_INVALID,
+                        "%s%s.%s = %.*s: conflicts with %s.%s set at %s; give either beam.area and "
+                        "beam.second_moment, or beam.width and beam.height",
+                        prefix, k->section, k->key, trimmed_length(text), text, o->section, o->key,
+                        m->where[other]);
+}
+
+/* ---- assignment ---------------------------------------------------------------------------- */
+
+static rb_status unknown_key_error(rb_error *err, const char *prefix, const char *section,
+                                   const char *key)
+{
+    char hint[160], list[256];
+    rb_key_suggest(section, key, hint, sizeof hint);
+    if (!rb_key_section_known(section)) {
+        if (!hint[0])
+            rb_key_suggest_section(section, hint, sizeof hint);
+        rb_key_list_sections(list, sizeof list);
+        return rb_error_set(err, RB_ERR_UNKNOWN_KEY,
+                            "%sunknown section [%s] of key %s.%s%s; known sections: %s", prefix,
+                            section, section, key, hint, list);
+    }
+    if (hint[0])
+        return rb_error_set(err, RB_ERR_UNKNOWN_KEY, "%sunknown key %s.%s%s", prefix, section, key,
+                            hint);
+    rb_key_list_section(section, list, sizeof list);
+    return rb_error_set(err, RB_ERR_UNKNOWN_KEY, "%sunknown key %s.%s; keys of [%s]: %s", prefix,
+                        section, key, section, list);
+}
+
+static rb_status set_key(rb_model *m, const char *section, const char *key, const char *value,
+                         const char *origin, int line, rb_error *err)
+{
+    if (!m || !section || !key || !value)
+        return rb_error_set(err, RB_ERR_INVALID, "rb_model_set_key: NULL argument");
+    char prefix[RB_WHERE_SIZE + 16];
+    format_prefix(prefix, sizeof prefix, origin, line);
+    const rb_key_def *k = rb_key_find(section, key);
+    if (!k)
+        return unknown_key_error(err, prefix, section, key);
+    const char *text = skip_space(value);
+    double v = 0.0;
+    value_problem p = parse_value(k, text, &v);
+    if (p != VALUE_OK)
+        return value_error(err, prefix, k, text, p);
+    rb_key_id id = rb_key_index(k);
+    rb_key_id other = conflicting_key(m, id);
+    if (other != RB_KEY_COUNT)
+        return conflict_error(err, prefix, m, k, text, other);
+    rb_key_store(k, &m->values, v);
+    m->set[id] = true;
+    format_where(m->where[id], sizeof m->where[id], origin, line);
+    rb_error_clear(err);
+    return RB_OK;
+}
+
+rb_status rb_model_set_key(rb_model *m, const char *section, const char *key, const char *value,
+                           const char *origin, int line, rb_error *err)
+{
+    return one_line(err, set_key(m, section, key, value, origin, line, err));
+}
+
+rb_status rb_model_set(rb_model *m, const char *assignment, rb_error *err)
+{
+    if (!m || !assignment)
+        return rb_error_set(err, RB_ERR_INVALID, "rb_model_set: NULL argument");
+    size_t n = strlen(assignment);
+    char *origin = malloc(n + 16), *copy = malloc(n + 1);
+    if (!origin || !copy) {
+        free(origin);
+        free(copy);
+        return rb_error_set(err, RB_ERR_NOMEM, "rb_model_set: out of memory");
+    }
+    snprintf(origin, n + 16, "--set '%s'", assignment);
+    memcpy(copy, assignment, n + 1);
+    rb_status s;
+    char *eq = strchr(copy, '=');
+    char *dot = eq ? memchr(copy, '.', (size_t)(eq - copy)) : NULL;
+    if (!eq || !dot) {
+        s = rb_error_set(err, RB_ERR_PARSE, "%s: syntax error: expected section.key=value", origin);
+    } else {
+        *eq = '\0';
+        *dot = '\0';
+        s = set_key(m, trim(copy), trim(dot + 1), eq + 1, origin, 0, err);
+    }
+    free(origin);
+    free(copy);
+    return one_line(err, s);
+}
+
+/* ---- model files ----------------------------------------------------------------------- */
+
+/*
+ * Files are parsed by inih: ini_parse_stream() with read_line() as its reader and
+ * on_key_value() as its handler. Debian's libinih 55 was built with (found by experiment with
+ * a probe reader and handler, and in the disassembly of ini_parse_stream; none of it can be
+ * changed from here):
+ *   INI_ALLOW_MULTILINE 1              an indented line continues the previous value;
+ *   INI_ALLOW_INLINE_COMMENTS 1,       but only a ';' after a blank starts one: "2 ; c" gives
+ *   INI_INLINE_COMMENT_PREFIXES ";"    "2", while "2;c", "=; c" and "2 # c" stay in the value;
+ *   INI_STOP_ON_FIRST_ERROR 0          parsing goes on after an error (handler returning 0 or a
+ *                                      line without '='); the result is the first error's line;
+ *   INI_CALL_HANDLER_ON_NEW_SECTION 0  a header never reaches the handler, so "[bem]" without
+ *                                      keys would pass unnoticed;
+ *   INI_ALLOW_NO_VALUE 0               a line without '=' or ':' is an error, no handler call;
+ *   INI_MAX_LINE 200                   the reader gets num = 200: 199 characters and the NUL;
+ *   INI_HANDLER_LINENO                 the .so does pass the line number as a 5th argument, but
+ *                                      the installed <ini.h> declares the 4-argument handler
+ *                                      (INI_HANDLER_LINENO 0), so it is no interface to rely
+ *                                      on: the reader counts the lines.
+ * Also hard-wired: ':' separates name and value like '=', a BOM on line 1 is skipped, header
+ * lines are not trimmed ("[ beam ]" is section " beam ") and accept trailing text ("[beam] x").
+ * Debian made these options writable globals (ini_allow_multiline, ini_max_line, ...). They are
+ * process-wide, so setting them would be neither thread-safe nor harmless to other inih users;
+ * we leave them alone.
+ *
+ * Division of the work. read_line() reads the file with getline and counts the lines. It
+ *   - refuses over-long lines and NUL bytes, and removes the line end (LF or CRLF), the BOM and
+ *     the indentation (so no line can become a continuation);
+ *   - handles blank lines, comment lines and headers itself (validating the section, which it
+ *     keeps in fp->section) and gives inih an empty line instead, so inih counts lines as we do;
+ *   - gives inih every other line. inih splits it at '=', trims name and value, cuts a
+ *     " ; comment" and finds a line without '=': it then does not call the handler, which
+ *     read_line notices when asked for the next line (fp->pending);
+ *   - splits at the first '=' itself the lines inih would read otherwise than our rules say: a
+ *     ':' or ';' before the first '=' (inih reads "k: 1" as k = 1, "a:b = 1" as a = "b = 1" and
+ *     "a ;b = 1" as a comment; for us ':' and ';' there are part of an, unknown, key), a first
+ *     line that still starts with a BOM after ours (inih would skip that one too) and a line
+ *     of 200 characters after the indentation (inih's buffer holds 199).
+ * Either split ends in assign(), which checks section, key and value against the key table.
+ * The first error is kept in fp->status (its message in *fp->err); read_line then returns NULL,
+ * which ends ini_parse_stream().
+ */
+typedef struct file_parser {
+    rb_model *m; /* the scratch copy that receives the assignments */
+    const char *path;
+    FILE *f;
+    rb_error *err;
+    rb_status status;                    /* the first error, RB_OK while there is none */
+    char *buf;                           /* getline's buffer */
+    size_t cap;
+    int line;                            /* number of the line read last */
+    const char *text;                    /* that line, without line end and blanks (in buf) */
+    bool pending;                        /* text went to inih, no handler call for it yet */
+    char section[RB_MODEL_LINE_MAX + 1]; /* "" before the first header */
+    int seen[RB_KEY_COUNT];              /* line of the key in this file, 0 if not yet */
+} file_parser;
+
+static rb_status parse_error(file_parser *fp, rb_status s, const char *what, const char *text)
+{
+    return rb_error_set(fp->err, s, "%s:%d: %s%s%s%s", fp->path, fp->line, what,
+                        text ? " '" : "", text ? text : "", text ? "'" : "");
+}
+
+static rb_status syntax_error(file_parser *fp)
+{
+    return parse_error(fp, RB_ERR_PARSE,
+                       "syntax error: expected 'key = value', '[section]' or a comment, got",
+                       fp->text);
+}
+
+static bool is_comment_start(char c) { return c == ';' || c == '#'; }
+
+static rb_status parse_header(file_parser *fp, char *line)
+{
+    char *close = strchr(line, ']');
+    if (!close)
+        return parse_error(fp, RB_ERR_PARSE, "syntax error: unterminated section header", line);
+    const char *rest = skip_space(close + 1);
+    if (*rest && !is_comment_start(*rest))
+        return parse_error(fp, RB_ERR_PARSE,
+                           "syntax error: unexpected text after section header", line);
+    *close = '\0';
+    const char *name = trim(line + 1);
+    if (!rb_key_section_known(name)) {
+        char hint[160], list[256];
+        rb_key_suggest_section(name, hint, sizeof hint);
+        rb_key_list_sections(list, sizeof list);
+        return rb_error_set(fp->err, RB_ERR_UNKNOWN_KEY,
+                            "%s:%d: unknown section [%s]%s; known sections: %s", fp->path,
+                            fp->line, name, hint, list);
+    }
+    snprintf(fp->section, sizeof fp->section, "%s", name);
+    return RB_OK;
+}
+
+/* key = value_text in the current section (key trimmed, value_text as split off the line). */
+static rb_status assign(file_parser *fp, const char *key, const char *value_text)
+{
+    char value[RB_MODEL_LINE_MAX + 1];
+    snprintf(value, sizeof value, "%s", value_text);
+    value[strcspn(value, ";")] = '\0'; /* "2.5;comment": inih cuts only at a ';' after a blank */
+    if (!key[0])
+        return parse_error(fp, RB_ERR_PARSE, "syntax error: missing key before '='", NULL);
+    if (!fp->section[0])
+        return rb_error_set(fp->err, RB_ERR_PARSE, "%s:%d: key '%s' before any [section] header",
+                            fp->path, fp->line, key);
+    const rb_key_def *k = rb_key_find(fp->section, key);
+    if (k && fp->seen[rb_key_index(k)])
+        return rb_error_set(
+            fp->err, RB_ERR_INVALID,
+            "%s:%d: duplicate key %s.%s, already set at line %d (give each key once per file)",
+            fp->path, fp->line, k->section, k->key, fp->seen[rb_key_index(k)]);
+    rb_status s = set_key(fp->m, fp->section, key, value, fp->path, fp->line, fp->err);
+    if (s == RB_OK)
+        fp->seen[rb_key_index(k)] = fp->line;
+    return s;
+}
+
+/* The reader's own split of fp->text at its first '=', for the lines inih would misread. */
+static rb_status split_here(file_parser *fp)
+{
+    const char *eq = strchr(fp->text, '=');
+    if (!eq)
+        return syntax_error(fp);
+    char key[RB_MODEL_LINE_MAX + 1];
+    snprintf(key, sizeof key, "%.*s", (int)(eq - fp->text), fp->text);
+    return assign(fp, trim(key), eq + 1);
+}
+
+/* Removes "\n" or "\r\n" from the end of a line read by getline. */
+static size_t chop_line_end(char *line, size_t len)
+{
+    if (len > 0 && line[len - 1] == '\n')
+        line[--len] = '\0';
+    if (len > 0 && line[len - 1] == '\r')
+        line[--len] = '\0';
+    return len;
+}
+
+/* Checks the line just read into fp->buf (n bytes with its line end), deals with it or sets
+ * *pass to the text inih is to parse; *pass is shorter than `room` bytes. */
+static rb_status take_line(file_parser *fp, size_t n, size_t room, const char **pass)
+{
+    *pass = "";
+    size_t len = chop_line_end(fp->buf, n);
+    if (len > RB_MODEL_LINE_MAX)
+        return rb_error_set(fp->err, RB_ERR_PARSE,
+                            "%s:%d: line too long (%zu characters, at most %d)", fp->path,
+                            fp->line, len, RB_MODEL_LINE_MAX);
+    if (strlen(fp->buf) != len)
+        return parse_error(fp, RB_ERR_PARSE, "syntax error: NUL byte in line", NULL);
+    char *raw = fp->buf;
+    if (fp->line == 1 && strncmp(raw, "\xEF\xBB\xBF", 3) == 0)
+        raw += 3; /* UTF-8 byte order mark */
+    char *line = trim(raw); /* indented, inih would take the line as a continuation */
+    fp->text = line;
+    if (!line[0] || is_comment_start(line[0]))
+        return RB_OK;
+    if (line[0] == '[')
+        return parse_header(fp, line);
+    char first = line[strcspn(line, "=:;")];
+    bool bom = fp->line == 1 && strncmp(line, "\xEF\xBB\xBF", 3) == 0; /* inih skips a 2nd */
+    if (first == ':' || first == ';' || bom || strlen(line) >= room)
+        return split_here(fp);
+    *pass = line;
+    fp->pending = true;
+    return RB_OK;
+}
+
+static rb_status io_error(rb_error *err, const char *what, const char *path, int e)
+{
+    char text[128];
+    if (strerror_r(e, text, sizeof text) != 0)
+        snprintf(text, sizeof text, "error %d", e);
+    return rb_error_set(err, RB_ERR_IO, "%s model file '%s': %s", what, path, text);
+}
+
+static rb_status out_of_memory(file_parser *fp)
+{
+    return rb_error_set(fp->err, RB_ERR_NOMEM, "reading model file '%s': out of memory",
+                        fp->path);
+}
+
+/* inih's reader (fgets-like): the next line for inih in str (at most num - 1 characters),
+ * or NULL at the end of the file and after the first error. */
+static char *read_line(char *str, int num, void *stream)
+{
+    file_parser *fp = stream;
+    if (fp->status == RB_OK && fp->pending) /* inih did not pass the last line on: no '=' */
+        fp->status = syntax_error(fp);
+    if (fp->status != RB_OK)
+        return NULL;
+    if (num < 1) {
+        fp->status = rb_error_set(fp->err, RB_ERR_PARSE,
+                                  "%s: inih offers a line buffer of %d bytes", fp->path, num);
+        return NULL;
+    }
+    errno = 0;
+    ssize_t n = getline(&fp->buf, &fp->cap, fp->f);
+    if (n < 0) {
+        int e = errno;
+        if (ferror(fp->f))
+            fp->status = e == ENOMEM ? out_of_memory(fp) : io_error(fp->err, "error reading",
+                                                                      fp->path, e);
+        return NULL;
+    }
+    fp->line++;
+    const char *pass;
+    fp->status = take_line(fp, (size_t)n, (size_t)num, &pass);
+    if (fp->status != RB_OK)
+        return NULL;
+    memcpy(str, pass, strlen(pass) + 1);
+    return str;
+}
+
+/* inih's handler: name = value split off the line read last. */
+static int on_key_value(void *user, const char *section, const char *name, const char *value)
+{
+    file_parser *fp = user;
+    (void)section; /* always "": inih never sees a header, the section is fp->section */
+    if (fp->status != RB_OK)
+        return 0;
+    if (!name)
+        return 1; /* a new-section call (not in this build); headers are checked already */
+    /* inih split the line as expected when name is its start; otherwise (a value-less call or
+     * a continuation, which other builds or locales might produce) the reader splits it. */
+    bool as_expected = fp->pending && value && strncmp(fp->text, name, strlen(name)) == 0;
+    fp->pending = false;
+    fp->status = as_expected ? assign(fp, name, value) : split_here(fp);
+    return fp->status == RB_OK;
+}
+
+/* Parses the whole file into fp->m; stops at the first error. */
+static rb_status parse_file(file_parser *fp)
+{
+    int r = ini_parse_stream(read_line, fp, on_key_value, fp);
+    if (fp->status == RB_OK && fp->pending) /* a build that stops at its first error */
+        fp->status = syntax_error(fp);
+    if (fp->status == RB_OK && r != 0) /* not expected: every error inih finds is seen above */
+        fp->status = r < 0 ? out_of_memory(fp)
+                           : rb_error_set(fp->err, RB_ERR_PARSE, "%s:%d: syntax error",
+                                          fp->path, r);
+    free(fp->buf);
+    fp->buf = NULL;
+    return fp->status;
+}
+
+static rb_status read_ini(rb_model *m, const char *path, rb_error *err)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return io_error(err, "cannot open", path, errno);
+    file_parser *fp = calloc(1, sizeof *fp);
+    rb_model *scratch = malloc(sizeof *scratch);
+    rb_status s;
+    if (!fp || !scratch) {
+        s = rb_error_set(err, RB_ERR_NOMEM, "reading model file '%s': out of memory", path);
+    } else {
+        *scratch = *m;
+        fp->m = scratch;
+        fp->path = path;
+        fp->f = f;
+        fp->err = err;
+        s = parse_file(fp);
+        if (s == RB_OK) {
+            *m = *scratch;
+            rb_error_clear(err);
+        }
+    }
+    free(scratch);
+    free(fp);
+    fclose(f);
+    return s;
+}
+
+rb_status rb_model_read_ini(rb_model *m, const char *path, rb_error *err)
+{
+    if (!m || !path)
+        return rb_error_set(err, RB_ERR_INVALID, "rb_model_read_ini: NULL argument");
+    return one_line(err, read_ini(m, path, err));
+}
+
+/* ---- resolution ------------------------------------------------------------------------- */
+
+/* A and I from width and height, when either was set (the other keeps its default). */
+static rb_status resolve_section(const rb_model *m, rb_params *p, rb_error *err)
+{
+    if (!m->set[RB_KEY_BEAM_WIDTH] && !m->set[RB_KEY_BEAM_HEIGHT])
+        return RB_OK;
+    double b = m->values.width, h = m->values.height;
+    p->beam.area = RB_RECT_AREA(b, h);
+    p->beam.second_moment = RB_RECT_SECOND_MOMENT(b, h);
+    const rb_key_def *ka = rb_key_get(RB_KEY_BEAM_AREA);
+    const rb_key_def *ki = rb_key_get(RB_KEY_BEAM_SECOND_MOMENT);
+    if (isfinite(p->beam.area) && rb_key_in_range(ka, p->beam.area) &&
+        isfinite(p->beam.second_moment) && rb_key_in_range(ki, p->beam.second_moment))
+        return RB_OK;
+    return rb_error_set(err, RB_ERR_RANGE,
+                        "beam.width = %g and beam.height = %g give beam.area = %g and "
+                        "beam.second_moment = %g: out of range, accepted: %s (%s), %s (%s)",
+                        b, h, p->beam.area, p->beam.second_moment, ka->range.text, ka->unit,
+                        ki->range.text, ki->unit);
+}
+
+rb_status rb_model_params(const rb_model *m, rb_params *out, rb_error *err)
+{
+    if (!m || !out)
+        return rb_error_set(err, RB_ERR_INVALID, "rb_model_params: NULL argument");
+    rb_params p = m->values.params;
+    rb_status s = resolve_section(m, &p, err);
+    if (s == RB_OK)
+        s = rb_params_check(&p, err);
+    if (s == RB_OK)
+        *out = p;
+    return s;
+}
