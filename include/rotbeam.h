@@ -87,7 +87,9 @@ typedef struct rb_hub_params {
 typedef struct rb_params {
     rb_beam_params beam;
     rb_hub_params hub;
-    int elements; /**< number of equal finite elements, 1..100000 */
+    int elements;     /**< number of finite elements, 1..100000 (equal, unless mesh_node is set) */
+    double mesh_node; /**< [m] a position 0 < x < L that must be a node (the piezo patch end); the
+                           mesh is then uniform on each side of it. 0: one uniform mesh */
 } rb_params;
 
 /** The paper's Table 1 system (with the errata of NOTES.md) and 20 elements. */

@@ -213,7 +213,7 @@ static void test_static_pluck_shape(void **state)
     assert_int_equal(rb_dyn_initial_state(d, q, w, a, NULL), RB_OK);
     const double L = fe->L, dtip = o.tip_deflection;
     for (int k = 1; k <= fe->n; k++) {
-        const double x = k * fe->l;
+        const double x = fe->x[k];
         const double v = dtip * x * x * (3 * L - x) / (2 * L * L * L);
         const double th = dtip * (6 * L * x - 3 * x * x) / (2 * L * L * L);
         assert_true(fabs(q[d->ov + 2 * (k - 1)] - v) < 1e-13);

@@ -166,7 +166,7 @@ static void test_textbook_closed_forms(void **state)
 static void interp_transverse(const rb_fe *fe, int power, double *v)
 {
     for (int k = 1; k <= fe->n; k++) {
-        const double x = k * fe->l;
+        const double x = fe->x[k];
         v[2 * (k - 1)] = pow(x, power);
         v[2 * (k - 1) + 1] = power * pow(x, power - 1);
     }
@@ -187,7 +187,7 @@ static void test_global_exact_integrals(void **state)
     double *u = calloc((size_t)fe->nu, sizeof *u), *tmp = calloc((size_t)fe->nu, sizeof *tmp);
     interp_transverse(fe, 2, f);
     interp_transverse(fe, 3, g);
-    for (int k = 1; k <= fe->n; k++) u[k - 1] = k * fe->l;
+    for (int k = 1; k <= fe->n; k++) u[k - 1] = fe->x[k];
     /* int rhoA x^2 x^3 */
     expect_close(rb_band_dot(fe->Mv, f, g), rA * pow(L, 6) / 6, 1e-12);
     /* int EI (x^2)'' (x^3)'' = int EI 2 * 6x */

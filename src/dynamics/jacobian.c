@@ -76,7 +76,7 @@ void rb_dyn_partials(const rb_dyn *d, double t, const double *q, const double *w
             for (int x = 0; x < 2; x++)
                 for (int y = 0; y < 4; y++) {
                     if (du[x] < 0 || dv[y] < 0) continue;
-                    const double c = fe->cuv[4 * x + y];
+                    const double c = rb_fe_cuv(fe, e)[4 * x + y];
                     const int bu = d->band_of[d->ou + du[x]], bv = d->band_of[d->ov + dv[y]];
                     rb_bordered_add(S, bu, bv, cuv * c);
                     rb_bordered_add(S, bv, bu, cvu * c);

@@ -17,7 +17,7 @@ void rb_dyn_root_forces(const rb_dyn *d, double t, const double *q, const double
     const rb_fe *fe = d->fe;
     rb_hub_state h;
     rb_dyn_hub(d, t, q, w, a, &h);
-    const double b = h.speed, g = h.accel, l = fe->l;
+    const double b = h.speed, g = h.accel, l = rb_fe_length(fe, 0);
     double m[16], k[16], kg[16] = {0}, cv[4];
     rb_elem_mass_transverse(fe->rhoA, l, m);
     rb_elem_stiffness_transverse(fe->EI, l, k);
@@ -34,7 +34,7 @@ void rb_dyn_root_forces(const rb_dyn *d, double t, const double *q, const double
         if (d->has_u) {
             /* local axial DOFs of element 0: [u_0 = 0, u_1] */
             const double u1 = q[d->ou], ud1 = w[d->ou];
-            s += fe->cuv[4 * 1 + i] * (2.0 * b * ud1 + g * u1);
+            s += rb_fe_cuv(fe, 0)[4 * 1 + i] * (2.0 * b * ud1 + g * u1);
         }
         r[i] = s;
     }

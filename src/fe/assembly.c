@@ -1,6 +1,7 @@
 /* Global assembly of the element matrices (Eqs. 24-35) into band storage, root clamped. */
 #include "fe/assembly.h"
 
+#include <math.h>
 #include <stdlib.h>
 
 #include "core/error.h"
@@ -27,7 +28,47 @@ void rb_fe_destroy(rb_fe *fe)
     rb_band_destroy(fe->Ku);
     free(fe->Ku2);
     free(fe->Cv);
+    free(fe->x);
+    free(fe->cuv);
     free(fe);
+}
+
+/*
+ * Node positions: uniform, or uniform on [0, xn] and on [xn, L] when mesh_node = xn is set and
+ * is not already a node of the uniform mesh (n1 = round(n xn / L) elements on the first part).
+ */
+static rb_status mesh_nodes(const rb_params *p, double *x, rb_error *err)
+{
+    const int n = p->elements;
+    const double L = p->beam.length, xn = p->mesh_node;
+    for (int k = 0; k <= n; k++) x[k] = L * k / n;
+    x[n] = L;
+    if (xn == 0.0) return RB_OK;
+    if (!(xn > 0.0 && xn < L))
+        return rb_error_set(err, RB_ERR_RANGE, "mesh node at %g m: accepted 0 < x < beam.length = %g m", xn, L);
+    const double k = xn / L * n;
+    if (fabs(k - round(k)) < 1e-9 * n && round(k) >= 1 && round(k) <= n - 1) {
+        x[(int)round(k)] = xn; /* already a node */
+        return RB_OK;
+    }
+    if (n < 2)
+        return rb_error_set(err, RB_ERR_RANGE,
+                            "a node at %g m (the piezo patch end) needs mesh.elements >= 2", xn);
+    int n1 = (int)round(k);
+    if (n1 < 1) n1 = 1;
+    if (n1 > n - 1) n1 = n - 1;
+    for (int j = 0; j <= n1; j++) x[j] = xn * j / n1;
+    for (int j = 1; j <= n - n1; j++) x[n1 + j] = xn + (L - xn) * j / (n - n1);
+    x[n1] = xn;
+    x[n] = L;
+    return RB_OK;
+}
+
+int rb_fe_node_at(const rb_fe *fe, double x)
+{
+    for (int k = 0; k <= fe->n; k++)
+        if (fabs(fe->x[k] - x) <= 1e-12 * fe->L) return k;
+    return -1;
 }
 
 rb_status rb_fe_create(const rb_params *p, rb_fe **out, rb_error *err)
@@ -44,7 +85,6 @@ rb_status rb_fe_create(const rb_params *p, rb_fe **out, rb_error *err)
     fe->nu = n;
     fe->L = p->beam.length;
     fe->R = p->hub.radius;
-    fe->l = fe->L / n;
     fe->rhoA = p->beam.density * p->beam.area;
     fe->EA = p->beam.youngs_modulus * p->beam.area;
     fe->EI = p->beam.youngs_modulus * p->beam.second_moment;
@@ -56,21 +96,27 @@ rb_status rb_fe_create(const rb_params *p, rb_fe **out, rb_error *err)
     fe->Ku = rb_band_create(fe->nu, 1);
     fe->Ku2 = calloc((size_t)fe->nu, sizeof *fe->Ku2);
     fe->Cv = calloc((size_t)fe->nv, sizeof *fe->Cv);
-    if (!fe->Mv || !fe->Kv || !fe->Kv2 || !fe->Mu || !fe->Ku || !fe->Ku2 || !fe->Cv) {
+    fe->x = malloc((size_t)(n + 1) * sizeof *fe->x);
+    fe->cuv = malloc((size_t)8 * n * sizeof *fe->cuv);
+    if (!fe->Mv || !fe->Kv || !fe->Kv2 || !fe->Mu || !fe->Ku || !fe->Ku2 || !fe->Cv || !fe->x || !fe->cuv) {
         rb_fe_destroy(fe);
         return rb_error_set(err, RB_ERR_NOMEM, "out of memory assembling %d elements", n);
     }
 
-    const double l = fe->l;
+    st = mesh_nodes(p, fe->x, err);
+    if (st != RB_OK) {
+        rb_fe_destroy(fe);
+        return st;
+    }
     double mv[16], kv[16], kv2[16], mu[4], ku[4], fu[2], cv[4];
-    rb_elem_mass_transverse(fe->rhoA, l, mv);
-    rb_elem_stiffness_transverse(fe->EI, l, kv);
-    rb_elem_mass_axial(fe->rhoA, l, mu);
-    rb_elem_stiffness_axial(fe->EA, l, ku);
-    rb_elem_coriolis_coupling(fe->rhoA, l, fe->cuv);
     fe->Ib = 0.0;
     for (int e = 0; e < n; e++) {
-        const double x0 = e * l;
+        const double x0 = fe->x[e], l = fe->x[e + 1] - fe->x[e];
+        rb_elem_mass_transverse(fe->rhoA, l, mv);
+        rb_elem_stiffness_transverse(fe->EI, l, kv);
+        rb_elem_mass_axial(fe->rhoA, l, mu);
+        rb_elem_stiffness_axial(fe->EA, l, ku);
+        rb_elem_coriolis_coupling(fe->rhoA, l, fe->cuv + 8 * (size_t)e);
         int dv[4], du[2];
         rb_fe_element_dofs(e, dv, du);
         rb_elem_geometric_stiffness(fe->rhoA, fe->R, fe->L, x0, l, kv2);
@@ -101,7 +147,7 @@ void rb_fe_cuv_apply(const rb_fe *fe, const double *v, double *out_u)
             if (du[a] < 0) continue;
             double s = 0.0;
             for (int b = 0; b < 4; b++)
-                if (dv[b] >= 0) s += fe->cuv[4 * a + b] * v[dv[b]];
+                if (dv[b] >= 0) s += fe->cuv[8 * (size_t)e + 4 * a + b] * v[dv[b]];
             out_u[du[a]] += s;
         }
     }
@@ -117,7 +163,7 @@ void rb_fe_cvu_apply(const rb_fe *fe, const double *u, double *out_v)
             if (dv[b] < 0) continue;
             double s = 0.0;
             for (int a = 0; a < 2; a++)
-                if (du[a] >= 0) s += fe->cuv[4 * a + b] * u[du[a]];
+                if (du[a] >= 0) s += fe->cuv[8 * (size_t)e + 4 * a + b] * u[du[a]];
             out_v[dv[b]] += s;
         }
     }

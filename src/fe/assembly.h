@@ -12,8 +12,9 @@
  *   Ku2                    axial centrifugal load vector (Eq. 30 assembled)
  *   Cv                     hub coupling row (Eq. 34 assembled)
  *   Ib                     beam inertia about the hub axis (Eq. 35 summed)
- *   C_uv                   Coriolis coupling (nu x nv); every element has the same 2x4 block,
- *                          so it is kept as that block and applied element by element.
+ *   C_uv                   Coriolis coupling (nu x nv), kept as the 2x4 element blocks and
+ *                          applied element by element.
+ * The mesh is uniform, or uniform on each side of rb_params.mesh_node (the piezo patch end).
  */
 #ifndef RB_FE_ASSEMBLY_H
 #define RB_FE_ASSEMBLY_H
@@ -24,20 +25,27 @@
 typedef struct rb_fe {
     int n;        /**< elements */
     int nv, nu;   /**< transverse and axial DOF counts */
-    double l;     /**< element length */
+    double *x;    /**< node positions x_0 = 0 < ... < x_n = L (n + 1) */
     double L, R;  /**< beam length, hub radius */
     double rhoA, EA, EI, Ih;
     rb_band *Mv, *Kv, *Kv2;
     rb_band *Mu, *Ku;
     double *Ku2;  /**< nu */
     double *Cv;   /**< nv */
-    double cuv[8]; /**< element c_uv, 2x4 row-major (identical for all elements) */
+    double *cuv;  /**< element c_uv blocks, 2x4 row-major each (8 n); see rb_fe_cuv */
     double Ib;
 } rb_fe;
 
 /** Assembles everything for the parameters (which must already be checked). */
 rb_status rb_fe_create(const rb_params *p, rb_fe **out, rb_error *err);
 void rb_fe_destroy(rb_fe *fe);
+
+/** Element e's c_uv block (2x4 row-major). */
+static inline const double *rb_fe_cuv(const rb_fe *fe, int e) { return fe->cuv + 8 * (size_t)e; }
+/** Length of element e. */
+static inline double rb_fe_length(const rb_fe *fe, int e) { return fe->x[e + 1] - fe->x[e]; }
+/** Index of the node at position x (within 1e-12 L), or -1. */
+int rb_fe_node_at(const rb_fe *fe, double x);
 
 /** Global DOF indices of element e (0-based): transverse dv[4], axial du[2]; -1 = clamped. */
 void rb_fe_element_dofs(int e, int dv[4], int du[2]);

@@ -86,7 +86,7 @@ static rb_status build(const rb_fe *fe, rb_hub_bc hub, rb_plane plane, double W,
             rb_fe_element_dofs(e, dv, du);
             for (int a = 0; a < 2; a++)
                 for (int b = 0; b < 4; b++)
-                    if (du[a] >= 0 && dv[b] >= 0) w->Cuv[(size_t)du[a] * nv + dv[b]] += fe->cuv[4 * a + b];
+                    if (du[a] >= 0 && dv[b] >= 0) w->Cuv[(size_t)du[a] * nv + dv[b]] += rb_fe_cuv(fe, e)[4 * a + b];
         }
     }
     if (hub == RB_HUB_FREE) {
