@@ -232,6 +232,24 @@ typedef enum rb_motion_profile {
     RB_MOTION_TORQUE = 2    /**< free hub driven by a torque (constant or table) */
 } rb_motion_profile;
 
+/** Vibration control (Eqs. 49-52) and structural damping. */
+typedef struct rb_control_options {
+    int ppf_enabled;          /**< positive position feedback through a root piezo pair */
+    double ppf_gain;          /**< dimensionless g: G = g / (S K0^-1 S^T), stable for g < 1 at rest */
+    double ppf_damping;       /**< filter damping ratio xi_f */
+    double ppf_frequency;     /**< filter frequency omega_f [rad/s] */
+    double ppf_patch_length;  /**< l_p [m]: the patch spans 0 .. l_p (a node is placed there) */
+    int mef_enabled;          /**< momentum exchange feedback through the hub motor (hub free) */
+    double mef_g1, mef_g2, mef_g3; /**< Eq. 51 gains [N m/rad], [N m s/rad], [-] */
+    double sample_time;       /**< [s] 0: ideal continuous controller; > 0: digital, zero-order hold */
+    double delay;             /**< [s] measurement-to-actuation delay of the digital controller */
+    double damping_mass;      /**< Rayleigh damping C = a M + b K: a [1/s] */
+    double damping_stiffness; /**< b [s] */
+} rb_control_options;
+
+/** PPF off (gain 1, xi_f 0.02, omega_f 4.30 rad/s, patch L/10 when enabled), MEF off, ideal, no damping. */
+void rb_control_options_default(rb_control_options *c, double beam_length);
+
 typedef struct rb_sim_options {
     rb_dyn_model model;
     rb_motion_profile profile;
@@ -246,9 +264,11 @@ typedef struct rb_sim_options {
     double duration;        /**< [s] end time */
     double step;            /**< [s] output sampling interval */
     long max_steps;         /**< integrator step limit (<= 0: default 500000) */
+    rb_control_options control;
 } rb_sim_options;
 
-/** full model, constant speed 1 rad/s, spin-up 15 s, no pluck, rtol 1e-6, atol 1e-9, 10 s, 0.01 s. */
+/** full model, constant speed 1 rad/s, spin-up 15 s, no pluck, rtol 1e-6, atol 1e-8, 10 s, 0.01 s,
+    no control (rb_control_options_default with the Table 1 length). */
 void rb_sim_options_default(rb_sim_options *o);
 /** Checks ranges and consistency of the options. */
 rb_status rb_sim_options_check(const rb_sim_options *o, rb_error *err);
@@ -266,6 +286,9 @@ typedef struct rb_sample {
     double root_moment;      /**< M0 = EI v''(0) [N m], from the reactions */
     double energy;           /**< [J] the Hamiltonian T + V_elastic - (1/2) W^2 v^T K_v2 v */
     double angular_momentum; /**< [kg m^2/s] about the hub axis */
+    double ppf_moment;       /**< [N m] piezo moment G eta applied at the patch end (and -G eta at the root) */
+    double filter_state;     /**< eta, the PPF filter output [rad] */
+    double mef_torque;       /**< [N m] the MEF part of the hub torque */
 } rb_sample;
 
 /** Called at every output time; a non-zero return stops the run (RB_ERR_CANCELLED). */

@@ -19,6 +19,7 @@
 
 #include <lapacke.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -134,6 +135,42 @@ static void test_bordered_solver(void **state)
     }
 }
 
+static void check_partials(const rb_dyn *d, const char *what)
+{
+    const int N = d->N;
+    double q[40], w[40], a[40], r0[40], r1[40], x[40], y[40], xb[40], yb[40];
+    assert_true(N <= 40);
+    for (int i = 0; i < N; i++) {
+        q[i] = 1e-2 * sin(i + 1.0);
+        w[i] = 0.3 * cos(2.0 * i + 0.5);
+        a[i] = 0.7 * sin(3.0 * i);
+    }
+    const double t = 1.3;
+    rb_bordered *S = rb_bordered_create(d->nb, d->kd, d->has_hub);
+    for (int which = 0; which < 3; which++) {
+        rb_dyn_partials(d, t, q, w, a, which == 0, which == 1, which == 2, S);
+        for (int j = 0; j < N; j++) {
+            double *z = which == 0 ? q : which == 1 ? w : a;
+            const double h = 1e-6 * fmax(1.0, fabs(z[j])), keep = z[j];
+            z[j] = keep + h;
+            rb_dyn_residual(d, t, q, w, a, r1, NULL);
+            z[j] = keep - h;
+            rb_dyn_residual(d, t, q, w, a, r0, NULL);
+            z[j] = keep;
+            for (int i = 0; i < N; i++) x[i] = i == j;
+            rb_dyn_to_band(d, x, xb);
+            rb_bordered_matvec(S, xb, yb);
+            rb_dyn_from_band(d, yb, y);
+            for (int i = 0; i < N; i++) {
+                const double fd = (r1[i] - r0[i]) / (2 * h);
+                if (!(fabs(fd - y[i]) <= 1e-5 * (1e-3 + fabs(fd))))
+                    fail_msg("%s, partial %d (%d,%d): difference %g, analytic %g", what, which, i, j, fd, y[i]);
+            }
+        }
+    }
+    rb_bordered_destroy(S);
+}
+
 static void test_jacobian_against_differences(void **state)
 {
     (void)state;
@@ -142,53 +179,39 @@ static void test_jacobian_against_differences(void **state)
     p.elements = 4;
     p.beam.youngs_modulus = 2e4; /* comparable magnitudes keep the difference quotients clean */
     p.beam.area = 1e-2;
+    p.mesh_node = 0.3 * p.beam.length; /* piezo patch end */
     rb_fe *fe = NULL;
     assert_int_equal(rb_fe_create(&p, &fe, NULL), RB_OK);
-    for (int model = 0; model < 3; model++)
-        for (int prof = 0; prof < 3; prof++) {
-            rb_sim_options o;
-            rb_sim_options_default(&o);
-            o.model = (rb_dyn_model)model;
-            o.profile = (rb_motion_profile)prof;
-            o.speed = 2.0;
-            o.spinup_time = 3.0;
-            o.torque = 1.0;
-            rb_dyn *d = NULL;
-            assert_int_equal(rb_dyn_create(fe, &o, &d, NULL), RB_OK);
-            const int N = d->N;
-            double q[32], w[32], a[32], r0[32], r1[32], x[32], y[32], xb[32], yb[32];
-            for (int i = 0; i < N; i++) {
-                q[i] = 1e-2 * sin(i + 1.0);
-                w[i] = 0.3 * cos(2.0 * i + 0.5);
-                a[i] = 0.7 * sin(3.0 * i);
-            }
-            const double t = 1.3;
-            rb_bordered *S = rb_bordered_create(d->nb, d->kd, d->has_hub);
-            for (int which = 0; which < 3; which++) {
-                rb_dyn_partials(d, t, q, w, a, which == 0, which == 1, which == 2, S);
-                for (int j = 0; j < N; j++) {
-                    double *z = which == 0 ? q : which == 1 ? w : a;
-                    const double h = 1e-6 * fmax(1.0, fabs(z[j])), keep = z[j];
-                    z[j] = keep + h;
-                    rb_dyn_residual(d, t, q, w, a, r1, NULL);
-                    z[j] = keep - h;
-                    rb_dyn_residual(d, t, q, w, a, r0, NULL);
-                    z[j] = keep;
-                    for (int i = 0; i < N; i++) x[i] = i == j;
-                    rb_dyn_to_band(d, x, xb);
-                    rb_bordered_matvec(S, xb, yb);
-                    rb_dyn_from_band(d, yb, y);
-                    for (int i = 0; i < N; i++) {
-                        const double fd = (r1[i] - r0[i]) / (2 * h);
-                        if (!(fabs(fd - y[i]) <= 1e-5 * (1e-3 + fabs(fd))))
-                            fail_msg("model %d profile %d partial %d (%d,%d): difference %g, analytic %g", model,
-                                     prof, which, i, j, fd, y[i]);
-                    }
+    for (int control = 0; control < 2; control++)
+        for (int model = 0; model < 3; model++)
+            for (int prof = 0; prof < 3; prof++) {
+                rb_sim_options o;
+                rb_sim_options_default(&o);
+                o.model = (rb_dyn_model)model;
+                o.profile = (rb_motion_profile)prof;
+                o.speed = 2.0;
+                o.spinup_time = 3.0;
+                o.torque = 1.0;
+                if (control) { /* ideal PPF + MEF + Rayleigh damping */
+                    if (prof == RB_MOTION_TORQUE) continue;
+                    o.control.ppf_enabled = 1;
+                    o.control.ppf_patch_length = p.mesh_node;
+                    o.control.ppf_gain = 0.7;
+                    o.control.mef_enabled = 1;
+                    o.control.mef_g1 = 3.0;
+                    o.control.mef_g2 = 2.0;
+                    o.control.mef_g3 = 1.5;
+                    o.control.damping_mass = 0.3;
+                    o.control.damping_stiffness = 0.01;
                 }
+                rb_dyn *d = NULL;
+                rb_error err;
+                if (rb_dyn_create(fe, &o, &d, &err) != RB_OK) fail_msg("%s", err.message);
+                char what[96];
+                snprintf(what, sizeof what, "model %d profile %d control %d", model, prof, control);
+                check_partials(d, what);
+                rb_dyn_destroy(d);
             }
-            rb_bordered_destroy(S);
-            rb_dyn_destroy(d);
-        }
     rb_fe_destroy(fe);
 }
 

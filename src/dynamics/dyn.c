@@ -1,8 +1,9 @@
-/* Set-up of a time-domain model: DOF layout, band ordering, model variant (full/simplified/linear). */
+/* Set-up of a time-domain model: DOF layout, band ordering, model variant, controllers. */
 #include <stdlib.h>
 
 #include "core/error.h"
 #include "dynamics/dynamics.h"
+#include "fe/element.h"
 
 void rb_dyn_destroy(rb_dyn *d)
 {
@@ -20,20 +21,31 @@ void rb_dyn_destroy(rb_dyn *d)
 rb_status rb_dyn_create(const rb_fe *fe, const rb_sim_options *o, rb_dyn **out, rb_error *err)
 {
     *out = NULL;
+    const rb_control_options *c = &o->control;
+    if (c->mef_enabled && o->profile == RB_MOTION_TORQUE)
+        return rb_error_set(err, RB_ERR_UNSUPPORTED,
+                            "MEF drives the hub itself: motion.profile must be constant or spinup (the "
+                            "reference motion), not torque");
     rb_dyn *d = calloc(1, sizeof *d);
     if (!d) return rb_error_set(err, RB_ERR_NOMEM, "out of memory");
     d->fe = fe;
     d->o = *o;
+    d->ppf = c->ppf_enabled != 0;
+    d->mef = c->mef_enabled != 0;
+    d->sampled = c->sample_time > 0.0 && (d->ppf || d->mef);
     d->has_u = o->model == RB_MODEL_FULL;
-    d->has_hub = o->profile == RB_MOTION_TORQUE;
+    d->has_hub = o->profile == RB_MOTION_TORQUE || d->mef;
+    d->has_eta = d->ppf && !d->sampled;
     d->nu = d->has_u ? fe->nu : 0;
     d->nv = fe->nv;
     d->ou = 0;
     d->ov = d->nu;
-    d->oa = d->nu + d->nv;
-    d->nb = d->nu + d->nv;
+    d->oe = d->nu + d->nv;
+    d->nb = d->nu + d->nv + d->has_eta;
+    d->oa = d->nb;
     d->N = d->nb + d->has_hub;
-    d->kd = d->has_u ? 5 : 3;
+    const int per = d->has_u ? 3 : 2;
+    d->kd = d->has_eta ? 2 * per : 2 * per - 1;
     d->band_of = malloc((size_t)d->nb * sizeof *d->band_of);
     const int nw = (fe->nv > fe->nu ? fe->nv : fe->nu) + 1;
     d->w1 = malloc((size_t)nw * sizeof(double));
@@ -47,13 +59,40 @@ rb_status rb_dyn_create(const rb_fe *fe, const rb_sim_options *o, rb_dyn **out, 
         return rb_error_set(err, RB_ERR_NOMEM, "out of memory (time-domain model, %d DOFs)", fe->nv + fe->nu);
     }
     rb_band_combine(d->D, 1.0, fe->Mv, -1.0, d->Kg);
-    /* node-interleaved band order: node k (0-based) holds [u_k,] v_k, theta_k */
-    const int per = d->has_u ? 3 : 2;
-    for (int k = 0; k < fe->n; k++) {
-        if (d->has_u) d->band_of[d->ou + k] = per * k;
-        d->band_of[d->ov + 2 * k] = per * k + per - 2;
-        d->band_of[d->ov + 2 * k + 1] = per * k + per - 1;
+
+    int patch = 0;
+    if (d->ppf) {
+        patch = rb_fe_node_at(fe, c->ppf_patch_length);
+        if (patch < 1) {
+            rb_dyn_destroy(d);
+            return rb_error_set(err, RB_ERR_INVALID,
+                                "ppf.patch_length = %g m is not a node of the mesh (build it with "
+                                "rb_params.mesh_node = the patch length)",
+                                c->ppf_patch_length);
+        }
+        d->itp = d->ov + 2 * (patch - 1) + 1;
+        double comp = 0.0;
+        rb_status st = rb_dyn_ppf_compliance(fe, 2 * (patch - 1) + 1, &comp, err);
+        if (st != RB_OK) {
+            rb_dyn_destroy(d);
+            return st;
+        }
+        d->G = c->ppf_gain / comp;
     }
+    /* node-interleaved band order: node k holds [u_k,] v_k, theta_k; eta follows the patch node */
+    int next = 0;
+    for (int k = 1; k <= fe->n; k++) {
+        if (d->has_u) d->band_of[d->ou + k - 1] = next++;
+        d->band_of[d->ov + 2 * (k - 1)] = next++;
+        d->band_of[d->ov + 2 * (k - 1) + 1] = next++;
+        if (d->has_eta && k == patch) d->band_of[d->oe] = next++;
+    }
+    /* the root element's matrices, for the reactions */
+    const double l0 = rb_fe_length(fe, 0);
+    rb_elem_mass_transverse(fe->rhoA, l0, d->m0);
+    rb_elem_stiffness_transverse(fe->EI, l0, d->k0);
+    if (o->model != RB_MODEL_LINEAR) rb_elem_geometric_stiffness(fe->rhoA, fe->R, fe->L, 0.0, l0, d->kg0);
+    rb_elem_hub_coupling(fe->rhoA, fe->R, 0.0, l0, d->cv0);
     *out = d;
     return RB_OK;
 }

@@ -2,8 +2,10 @@
  * Internal interfaces of the time-domain models (src/dynamics/).
  *
  * Generalized coordinates q in field order: [u (n, full model only)] [v, theta (2n)]
- * [alpha (free hub only)]; velocities w = q'. Prescribed hub motion (constant, spin-up)
- * removes alpha from q: its angle, speed and acceleration are known functions of time.
+ * [eta (continuous PPF filter only)] [alpha (free hub only)]; velocities w = q'. Prescribed
+ * hub motion (constant, spin-up) removes alpha from q: its angle, speed and acceleration are
+ * known functions of time. The hub is free for the torque profile and whenever MEF is on
+ * (the profile then gives the reference motion).
  * The integrator state is y = [q; w] with the residual
  *     F_q = q' - w,     F_w = R(t, q, w, w')      (Eqs. 44-46, 47-48, see equations.c).
  */
@@ -18,9 +20,17 @@ typedef struct rb_dyn {
     const rb_fe *fe;
     rb_sim_options o;
     int has_u, has_hub;   /**< full model; free hub */
+    int has_eta;          /**< continuous PPF filter state in q */
+    int ppf, mef;         /**< controllers on */
+    int sampled;          /**< digital controller (control.sample_time > 0) */
     int nu, nv;           /**< field sizes (nu = 0 without the axial field) */
-    int ou, ov, oa;       /**< offsets of u, v, alpha in q */
-    int nb, N;            /**< beam DOFs, total DOFs */
+    int ou, ov, oe, oa;   /**< offsets of u, v, eta, alpha in q */
+    int nb, N;            /**< band-block DOFs (u, v, eta), total DOFs */
+    int itp;              /**< q index of theta at the patch end */
+    double G;             /**< PPF gain g / (S K0^-1 S^T) */
+    double held_tau;      /**< digital controller: hub torque being held [N m] */
+    double held_moment;   /**< digital controller: piezo moment being held [N m] */
+    double m0[16], k0[16], kg0[16], cv0[4]; /**< element 0 (root) matrices for the reactions */
     int kd;               /**< half band width of the beam block in band (node-interleaved) order */
     int *band_of;         /**< q index (beam part) -> band index */
     rb_band *Kg;          /**< geometric stiffness used: fe->Kv2, or zero for the linear model */
@@ -66,6 +76,19 @@ void rb_dyn_from_band(const rb_dyn *d, const double *xb, double *x);
 /** S0 = EI v'''(0) and M0 = EI v''(0) from the reactions at the clamped root DOFs. */
 void rb_dyn_root_forces(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
                         double *S0, double *M0);
+
+/* control.c */
+/** Piezo moment G eta (continuous filter) or the held digital value [N m]. */
+double rb_dyn_piezo_moment(const rb_dyn *d, const double *q);
+/** Hub torque applied at (t, q, w, a): table/constant, ideal MEF law, or the held digital value. */
+double rb_dyn_hub_torque(const rb_dyn *d, double t, const double *q, const double *w, const double *a);
+/** The MEF law of Eq. 51 evaluated at the state (used by the ideal and the digital controller). */
+double rb_dyn_mef_law(const rb_dyn *d, double t, const double *q, const double *w, const double *a);
+/** Adds ca dtau/dq + cb dtau/dw + cm dtau/da of the ideal MEF law, times -1, into the hub row. */
+void rb_dyn_mef_partials(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
+                         double ca, double cb, double cm, rb_bordered *S);
+/** PPF normalisation S K0^-1 S^T: the rotation at the patch end under a unit moment there. */
+rb_status rb_dyn_ppf_compliance(const rb_fe *fe, int itheta, double *c, rb_error *err);
 
 /* initial_state.c */
 /** q0, w0 (static pluck at the initial speed, steady stretch, at rest relative to the hub)

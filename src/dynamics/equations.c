@@ -9,6 +9,9 @@
  *
  * Kg = K_v2 (full and simplified) or 0 (linear model). The simplified model has no u
  * (Eqs. 47-48). R_a is the time derivative of the angular momentum minus the torque.
+ * Additions (control.c): Rayleigh damping (a M + b K) q' in R_u and R_v; the piezo moment
+ * -M_a in the row of theta(l_p); the filter row R_eta = eta'' + 2 xi w eta' + w^2 (eta - theta(l_p));
+ * tau from the profile, the ideal MEF law or the digital controller's held value.
  */
 #include <string.h>
 
@@ -33,10 +36,21 @@ void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w
     double *rv = r + d->ov;
     double *t1 = d->w1, *t2 = d->w2;
 
+    const double ra = d->o.control.damping_mass, rk = d->o.control.damping_stiffness;
     /* transverse */
     rb_band_matvec(fe->Mv, va, rv);
     rb_band_matvec(fe->Kv, v, t1);
     for (int i = 0; i < nv; i++) rv[i] += t1[i] + g * fe->Cv[i];
+    if (ra != 0.0 || rk != 0.0) {
+        rb_band_matvec(fe->Mv, vd, t1);
+        rb_band_matvec(fe->Kv, vd, t2);
+        for (int i = 0; i < nv; i++) rv[i] += ra * t1[i] + rk * t2[i];
+    }
+    if (d->ppf) rv[d->itp - d->ov] -= rb_dyn_piezo_moment(d, q);
+    if (d->has_eta) {
+        const double wf = d->o.control.ppf_frequency, xf = d->o.control.ppf_damping;
+        r[d->oe] = a[d->oe] + 2.0 * xf * wf * w[d->oe] + wf * wf * (q[d->oe] - q[d->itp]);
+    }
     rb_band_matvec(d->D, v, t1); /* (Mv - Kg) v */
     for (int i = 0; i < nv; i++) rv[i] -= b * b * t1[i];
     double m_a = fe->Ib + dot(v, t1, nv);
@@ -52,6 +66,12 @@ void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w
         rb_band_matvec(fe->Mu, u, t2);
         for (int i = 0; i < nu; i++) ru[i] += t1[i] - b * b * t2[i] - b * b * fe->Ku2[i];
         m_a += dot(u, t2, nu) + 2.0 * dot(fe->Ku2, u, nu);
+        if (ra != 0.0 || rk != 0.0) {
+            double *t3 = d->w3, *t4 = d->w4;
+            rb_band_matvec(fe->Mu, ud, t3);
+            rb_band_matvec(fe->Ku, ud, t4);
+            for (int i = 0; i < nu; i++) ru[i] += ra * t3[i] + rk * t4[i];
+        }
         mdot += 2.0 * dot(ud, t2, nu) + 2.0 * dot(fe->Ku2, ud, nu);
         rb_fe_cuv_apply(fe, vd, t1); /* C_uv v' */
         for (int i = 0; i < nu; i++) ru[i] -= 2.0 * b * t1[i];
@@ -66,7 +86,7 @@ void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w
         load += dot(va, t2, nv);
     }
     load += (fe->Ih + m_a) * g + mdot * b;
-    if (d->has_hub) r[d->oa] = load - rb_motion_torque(&d->o, t);
+    if (d->has_hub) r[d->oa] = load - rb_dyn_hub_torque(d, t, q, w, a);
     if (hub_load) *hub_load = load;
 }
 

@@ -24,6 +24,8 @@
 
 struct rb_integrator {
     const rb_dyn *d;
+    rb_sim_stats base; /* counts before the last restart */
+    int restarts;
     int N;
     rb_bordered *S, *T;
     double cj;
@@ -172,6 +174,8 @@ static void silent_errors(int code, const char *module, const char *function, ch
 
 /* ---- public (internal) interface -------------------------------------------------------- */
 
+static void raw_stats(const rb_integrator *it, rb_sim_stats *st);
+
 void rb_integrator_destroy(rb_integrator *it)
 {
     if (!it) return;
@@ -266,10 +270,11 @@ rb_status rb_integrator_create(const rb_dyn *d, const double *q0, const double *
     return RB_OK;
 }
 
-rb_status rb_integrator_advance(rb_integrator *it, double tout, double *t, double **q, double **w,
+rb_status rb_integrator_advance(rb_integrator *it, double tout, int stop, double *t, double **q, double **w,
                                 double **a, rb_error *err)
 {
     sunrealtype tret = 0.0;
+    if (stop) IDASetStopTime(it->ida, tout);
     int flag = IDASolve(it->ida, tout, &tret, it->y, it->yp, IDA_NORMAL);
     *t = tret;
     double *Y = N_VGetArrayPointer(it->y), *YP = N_VGetArrayPointer(it->yp);
@@ -291,7 +296,40 @@ rb_status rb_integrator_advance(rb_integrator *it, double tout, double *t, doubl
     return RB_OK;
 }
 
+rb_status rb_integrator_reinit(rb_integrator *it, double t, const double *a, rb_error *err)
+{
+    const int N = it->N;
+    double *YP = N_VGetArrayPointer(it->yp);
+    for (int i = 0; i < N; i++) YP[N + i] = a[i];
+    /* keep the statistics across restarts */
+    rb_sim_stats before;
+    raw_stats(it, &before);
+    it->base.steps += before.steps;
+    it->base.residual_evals += before.residual_evals;
+    it->base.jacobian_evals += before.jacobian_evals;
+    it->base.newton_iters += before.newton_iters;
+    it->base.newton_fails += before.newton_fails;
+    it->base.error_test_fails += before.error_test_fails;
+    it->restarts++;
+    int flag = IDAReInit(it->ida, t, it->y, it->yp);
+    if (flag) return rb_error_set(err, RB_ERR_SOLVER, "IDA restart at t = %.9g s failed: %s", t, IDAGetReturnFlagName(flag));
+    return RB_OK;
+}
+
 void rb_integrator_stats(const rb_integrator *it, rb_sim_stats *st)
+{
+    rb_sim_stats now;
+    raw_stats(it, &now);
+    st->steps = now.steps + it->base.steps;
+    st->residual_evals = now.residual_evals + it->base.residual_evals;
+    st->jacobian_evals = now.jacobian_evals + it->base.jacobian_evals;
+    st->newton_iters = now.newton_iters + it->base.newton_iters;
+    st->newton_fails = now.newton_fails + it->base.newton_fails;
+    st->error_test_fails = now.error_test_fails + it->base.error_test_fails;
+    st->t_reached = now.t_reached;
+}
+
+static void raw_stats(const rb_integrator *it, rb_sim_stats *st)
 {
     long v = 0;
     IDAGetNumSteps(it->ida, &v);

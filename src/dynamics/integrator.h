@@ -9,9 +9,12 @@ typedef struct rb_integrator rb_integrator;
 rb_status rb_integrator_create(const rb_dyn *d, const double *q0, const double *w0, const double *a0,
                                rb_integrator **out, rb_error *err);
 void rb_integrator_destroy(rb_integrator *it);
-/** Integrates to tout; q, w, a point into the integrator's state at the time reached. */
-rb_status rb_integrator_advance(rb_integrator *it, double tout, double *t, double **q, double **w,
+/** Integrates to tout (exactly, without stepping past it, when stop is set); q, w, a point into
+    the integrator's state at the time reached and may be modified before a reinit. */
+rb_status rb_integrator_advance(rb_integrator *it, double tout, int stop, double *t, double **q, double **w,
                                 double **a, rb_error *err);
+/** Restarts at time t from the current q, w with accelerations a (after a jump in the inputs). */
+rb_status rb_integrator_reinit(rb_integrator *it, double t, const double *a, rb_error *err);
 void rb_integrator_stats(const rb_integrator *it, rb_sim_stats *st);
 
 #endif

@@ -67,8 +67,18 @@ void rb_dyn_partials(const rb_dyn *d, double t, const double *q, const double *w
     /* transverse block: ca (Kv + b^2 (Kg - Mv)) + cm Mv = ca Kv - ca b^2 D + cm Mv */
     add_sym(d, S, d->ov, ca, fe->Kv, -ca * b * b, d->D);
     add_sym(d, S, d->ov, cm, fe->Mv, 0.0, NULL);
+    const double ra = d->o.control.damping_mass, rk = d->o.control.damping_stiffness;
+    if (ra != 0.0 || rk != 0.0) add_sym(d, S, d->ov, cb * ra, fe->Mv, cb * rk, fe->Kv);
+    if (d->has_eta) { /* M_a = G eta on theta(l_p); the filter row */
+        const double wf = d->o.control.ppf_frequency, xf = d->o.control.ppf_damping;
+        const int bt = d->band_of[d->itp], be = d->band_of[d->oe];
+        rb_bordered_add(S, bt, be, -ca * d->G);
+        rb_bordered_add(S, be, be, ca * wf * wf + cb * 2.0 * xf * wf + cm);
+        rb_bordered_add(S, be, bt, -ca * wf * wf);
+    }
     if (d->has_u) {
         add_sym(d, S, d->ou, ca, fe->Ku, cm - ca * b * b, fe->Mu);
+        if (ra != 0.0 || rk != 0.0) add_sym(d, S, d->ou, cb * ra, fe->Mu, cb * rk, fe->Ku);
         const double cuv = -g * ca - 2.0 * b * cb, cvu = g * ca + 2.0 * b * cb;
         for (int e = 0; e < fe->n; e++) {
             int dv[4], du[2];
@@ -127,4 +137,5 @@ void rb_dyn_partials(const rb_dyn *d, double t, const double *q, const double *w
         for (int i = 0; i < nu; i++) S->row[d->band_of[d->ou + i]] += ca * Cv_v[i];
     }
     S->corner += cb * mdot + cm * (fe->Ih + m_a);
+    rb_dyn_mef_partials(d, t, q, w, a, ca, cb, cm, S);
 }

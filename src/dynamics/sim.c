@@ -16,9 +16,23 @@ struct rb_sim {
     rb_sim_stats stats;
 };
 
+void rb_control_options_default(rb_control_options *c, double beam_length)
+{
+    memset(c, 0, sizeof *c);
+    c->ppf_enabled = 0;
+    c->ppf_gain = 1.0;       /* the paper's "maximum" dimensionless gain */
+    c->ppf_damping = 0.02;   /* xi_f of the paper */
+    c->ppf_frequency = 4.30; /* omega_f: first clamped frequency of the Table 1 beam */
+    c->ppf_patch_length = 0.1 * beam_length;
+    c->mef_enabled = 0;
+    c->sample_time = 0.0;
+    c->delay = 0.0;
+}
+
 void rb_sim_options_default(rb_sim_options *o)
 {
     memset(o, 0, sizeof *o);
+    rb_control_options_default(&o->control, 1.10);
     o->model = RB_MODEL_FULL;
     o->profile = RB_MOTION_CONSTANT;
     o->speed = 1.0;
@@ -26,7 +40,7 @@ void rb_sim_options_default(rb_sim_options *o)
     o->torque = 0.0;
     o->tip_deflection = 0.0;
     o->rtol = 1e-6;
-    o->atol = 1e-9;
+    o->atol = 1e-8;
     o->duration = 10.0;
     o->step = 0.01;
     o->max_steps = 500000;
@@ -54,6 +68,24 @@ rb_status rb_sim_options_check(const rb_sim_options *o, rb_error *err)
         return rb_error_set(err, RB_ERR_RANGE, "output.step = %g: accepted 0 < step <= duration (s)", o->step);
     if (o->duration / o->step > 1e8)
         return rb_error_set(err, RB_ERR_RANGE, "output.step = %g: more than 1e8 output rows", o->step);
+    const rb_control_options *c = &o->control;
+    if (!(c->ppf_gain >= 0) || !isfinite(c->ppf_gain))
+        return rb_error_set(err, RB_ERR_RANGE, "ppf.gain = %g: accepted finite >= 0", c->ppf_gain);
+    if (!(c->ppf_damping >= 0) || !isfinite(c->ppf_damping))
+        return rb_error_set(err, RB_ERR_RANGE, "ppf.damping = %g: accepted finite >= 0", c->ppf_damping);
+    if (!(c->ppf_frequency > 0) || !isfinite(c->ppf_frequency))
+        return rb_error_set(err, RB_ERR_RANGE, "ppf.frequency = %g: accepted > 0 (rad/s)", c->ppf_frequency);
+    if (!isfinite(c->mef_g1) || !isfinite(c->mef_g2) || !isfinite(c->mef_g3))
+        return rb_error_set(err, RB_ERR_RANGE, "mef gains must be finite");
+    if (!(c->sample_time >= 0) || !isfinite(c->sample_time))
+        return rb_error_set(err, RB_ERR_RANGE, "control.sample_time = %g: accepted >= 0 (s)", c->sample_time);
+    if (!(c->delay >= 0) || !isfinite(c->delay))
+        return rb_error_set(err, RB_ERR_RANGE, "control.delay = %g: accepted >= 0 (s)", c->delay);
+    if (c->delay > 0 && c->sample_time == 0)
+        return rb_error_set(err, RB_ERR_INVALID, "control.delay needs a digital controller (control.sample_time > 0)");
+    if (!(c->damping_mass >= 0) || !(c->damping_stiffness >= 0) || !isfinite(c->damping_mass) ||
+        !isfinite(c->damping_stiffness))
+        return rb_error_set(err, RB_ERR_RANGE, "beam.damping_mass/damping_stiffness: accepted finite >= 0");
     if (o->torque_t) {
         if (o->torque_n < 2 || !o->torque_v)
             return rb_error_set(err, RB_ERR_INVALID, "torque table: at least 2 rows needed");
@@ -97,7 +129,16 @@ rb_status rb_sim_create(const rb_params *p, const rb_sim_options *o, rb_sim **ou
         s->o.torque_t = s->table;
         s->o.torque_v = s->table + o->torque_n;
     }
-    st = rb_fe_create(p, &s->fe, err);
+    if (o->control.ppf_enabled) {
+        const double lp = o->control.ppf_patch_length, L = p->beam.length;
+        if (!(lp > 0 && lp < L)) {
+            rb_sim_destroy(s);
+            return rb_error_set(err, RB_ERR_RANGE, "ppf.patch_length = %g m: accepted 0 < l_p < beam.length = %g m",
+                                lp, L);
+        }
+        s->p.mesh_node = lp; /* the mesh places a node at the patch end */
+    }
+    st = rb_fe_create(&s->p, &s->fe, err);
     if (st == RB_OK) st = rb_dyn_create(s->fe, &s->o, &s->d, err);
     if (st != RB_OK) {
         rb_sim_destroy(s);
@@ -121,59 +162,188 @@ static void make_sample(const rb_dyn *d, double t, const double *q, const double
     out->hub_angle = h.angle;
     out->hub_speed = h.speed;
     out->hub_acceleration = h.accel;
-    out->hub_torque = d->has_hub ? rb_motion_torque(&d->o, t) : load;
+    out->hub_torque = d->has_hub ? rb_dyn_hub_torque(d, t, q, w, a) : load;
     rb_dyn_root_forces(d, t, q, w, a, &out->root_shear, &out->root_moment);
     rb_dyn_energy(d, t, q, w, &out->energy, &out->angular_momentum);
+    out->ppf_moment = rb_dyn_piezo_moment(d, q);
+    out->filter_state = d->has_eta ? q[d->oe] : 0.0; /* digital filter: set by the run loop */
+    out->mef_torque = d->mef ? out->hub_torque : 0.0;
 }
 
+/* e^{A h} (2x2) and the zero-order-hold input column of the PPF filter, from the 3x3 augmented
+   exponential exp([A b; 0 0] h) by scaling and squaring of a Taylor series. */
+static void ppf_discretise(double wf, double xf, double h, double Phi[4], double Gam[2])
+{
+    double M[9] = {0, 1, 0, -wf * wf, -2 * xf * wf, wf * wf, 0, 0, 0};
+    double nrm = 0;
+    for (int i = 0; i < 9; i++) {
+        M[i] *= h;
+        nrm = fmax(nrm, fabs(M[i]));
+    }
+    int sq = 0;
+    while (nrm > 0.25) {
+        nrm *= 0.5;
+        sq++;
+    }
+    const double sc = ldexp(1.0, -sq);
+    for (int i = 0; i < 9; i++) M[i] *= sc;
+    double E[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, T[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, U[9];
+    for (int k = 1; k <= 18; k++) { /* T = T M / k, E += T */
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                double v = 0;
+                for (int l = 0; l < 3; l++) v += T[3 * i + l] * M[3 * l + j];
+                U[3 * i + j] = v / k;
+            }
+        memcpy(T, U, sizeof T);
+        for (int i = 0; i < 9; i++) E[i] += T[i];
+    }
+    for (int r = 0; r < sq; r++) {
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                double v = 0;
+                for (int l = 0; l < 3; l++) v += E[3 * i + l] * E[3 * l + j];
+                U[3 * i + j] = v;
+            }
+        memcpy(E, U, sizeof E);
+    }
+    Phi[0] = E[0];
+    Phi[1] = E[1];
+    Phi[2] = E[3];
+    Phi[3] = E[4];
+    Gam[0] = E[2];
+    Gam[1] = E[5];
+}
+
+/* consistent accelerations M(q) a = -R(t, q, w, 0) after a jump of the held inputs */
+static rb_status consistent_accel(const rb_dyn *d, double t, const double *q, const double *w, double *a,
+                                  double *r, double *rb, rb_bordered *M, rb_error *err)
+{
+    const int N = d->N;
+    for (int i = 0; i < N; i++) a[i] = 0.0;
+    rb_dyn_residual(d, t, q, w, a, r, NULL);
+    rb_dyn_partials(d, t, q, w, a, 0.0, 0.0, 1.0, M);
+    for (int i = 0; i < N; i++) r[i] = -r[i];
+    rb_dyn_to_band(d, r, rb);
+    if (rb_bordered_factor(M) != 0 || rb_bordered_solve(M, rb) != 0)
+        return rb_error_set(err, RB_ERR_LAPACK, "mass matrix singular at t = %g s", t);
+    rb_dyn_from_band(d, rb, a);
+    return RB_OK;
+}
+
+typedef struct actuation {
+    double t, tau, moment;
+} actuation;
+
+/*
+ * The output loop. Ideal controllers live inside the residual and IDA interpolates the output
+ * times. A digital controller (control.sample_time = Ts > 0) samples the state at k Ts
+ * (hub angle and speed, root reactions with the current accelerations, theta(l_p)), advances
+ * the zero-order-hold discretisation of the PPF filter, and applies the hub torque and piezo
+ * moment at k Ts + delay, held until the next update; IDA stops exactly at each such event and
+ * restarts with consistent accelerations.
+ */
 rb_status rb_sim_run(rb_sim *s, rb_sample_fn sample, void *user, rb_progress_fn progress, void *puser,
                      rb_error *err)
 {
-    const rb_dyn *d = s->d;
+    rb_dyn *d = s->d;
     const int N = d->N;
+    const rb_control_options *c = &s->o.control;
     memset(&s->stats, 0, sizeof s->stats);
+    d->held_tau = d->held_moment = 0.0;
     double *q0 = malloc((size_t)N * sizeof *q0), *w0 = malloc((size_t)N * sizeof *w0);
     double *a0 = malloc((size_t)N * sizeof *a0), *r = malloc((size_t)N * sizeof *r);
+    double *rb = malloc((size_t)N * sizeof *rb);
+    rb_bordered *M = rb_bordered_create(d->nb, d->kd, d->has_hub);
+    const int qcap = d->sampled ? (int)ceil(c->delay / c->sample_time) + 3 : 1;
+    actuation *queue = malloc((size_t)qcap * sizeof *queue);
+    int qhead = 0, qlen = 0;
     rb_integrator *it = NULL;
     rb_status st = RB_OK;
-    if (!q0 || !w0 || !a0 || !r) {
+    if (!q0 || !w0 || !a0 || !r || !rb || !M || !queue) {
         st = rb_error_set(err, RB_ERR_NOMEM, "out of memory");
         goto done;
     }
     st = rb_dyn_initial_state(d, q0, w0, a0, err);
     if (st == RB_OK) st = rb_integrator_create(d, q0, w0, a0, &it, err);
     if (st != RB_OK) goto done;
+    double Phi[4] = {0}, Gam[2] = {0}, xf[2] = {0, 0};
+    if (d->sampled) ppf_discretise(c->ppf_frequency, c->ppf_damping, c->sample_time, Phi, Gam);
+
     rb_sample row;
     make_sample(d, 0.0, q0, w0, a0, r, &row);
     if (sample && sample(user, &row)) {
         st = rb_error_set(err, RB_ERR_CANCELLED, "stopped by the caller at t = 0 s");
         goto done;
     }
-    const double T = s->o.duration, h = s->o.step;
-    for (long k = 1;; k++) {
-        double tout = k * h;
+    const double T = s->o.duration, h = s->o.step, eps = 1e-12 * T;
+    double t = 0.0, *q = q0, *w = w0, *a = a0;
+    long kout = 1, ksample = 0;
+    for (;;) {
+        double tout = kout * h;
         if (tout > T || T - tout < 1e-9 * h) tout = T;
-        double t, *q, *w, *a;
-        st = rb_integrator_advance(it, tout, &t, &q, &w, &a, err);
-        if (st != RB_OK) break;
-        make_sample(d, t, q, w, a, r, &row);
-        if (sample && sample(user, &row)) {
-            st = rb_error_set(err, RB_ERR_CANCELLED, "stopped by the caller at t = %.9g s", t);
-            break;
+        const double ts = d->sampled ? ksample * c->sample_time : INFINITY;
+        const double ta = qlen ? queue[qhead].t : INFINITY;
+        const double te = fmin(tout, fmin(ts, ta));
+        if (te > t + eps) {
+            st = rb_integrator_advance(it, te, d->sampled, &t, &q, &w, &a, err);
+            if (st != RB_OK) break;
         }
-        if (progress && progress(puser, t / T)) {
-            st = rb_error_set(err, RB_ERR_CANCELLED, "cancelled at t = %.9g s", t);
-            break;
+        int jumped = 0;
+        while (qlen && queue[qhead].t <= te + eps) { /* actuation */
+            d->held_tau = queue[qhead].tau;
+            d->held_moment = queue[qhead].moment;
+            qhead = (qhead + 1) % qcap;
+            qlen--;
+            jumped = 1;
         }
-        if (tout >= T) break;
+        if (ts <= te + eps) { /* sampling: measure with the state and accelerations now */
+            actuation act = {ts + c->delay, d->mef ? rb_dyn_mef_law(d, t, q, w, a) : 0.0, d->G * xf[0]};
+            const double y = d->ppf ? q[d->itp] : 0.0;
+            const double x0 = Phi[0] * xf[0] + Phi[1] * xf[1] + Gam[0] * y;
+            const double x1 = Phi[2] * xf[0] + Phi[3] * xf[1] + Gam[1] * y;
+            xf[0] = x0;
+            xf[1] = x1;
+            ksample++;
+            if (c->delay <= eps) {
+                d->held_tau = act.tau;
+                d->held_moment = act.moment;
+                jumped = 1;
+            } else {
+                queue[(qhead + qlen) % qcap] = act;
+                qlen++;
+            }
+        }
+        if (jumped) {
+            st = consistent_accel(d, t, q, w, a, r, rb, M, err);
+            if (st == RB_OK) st = rb_integrator_reinit(it, t, a, err);
+            if (st != RB_OK) break;
+        }
+        if (tout <= te + eps) {
+            make_sample(d, t, q, w, a, r, &row);
+            if (d->sampled && d->ppf) row.filter_state = xf[0];
+            if (sample && sample(user, &row)) {
+                st = rb_error_set(err, RB_ERR_CANCELLED, "stopped by the caller at t = %.9g s", t);
+                break;
+            }
+            if (progress && progress(puser, t / T)) {
+                st = rb_error_set(err, RB_ERR_CANCELLED, "cancelled at t = %.9g s", t);
+                break;
+            }
+            if (tout >= T) break;
+            kout++;
+        }
     }
 done:
     if (it) rb_integrator_stats(it, &s->stats);
     rb_integrator_destroy(it);
+    rb_bordered_destroy(M);
+    free(queue);
     free(q0);
     free(w0);
     free(a0);
     free(r);
+    free(rb);
     return st;
 }
 

@@ -471,8 +471,10 @@ static rb_status split_here(file_parser *fp)
     const char *eq = strchr(fp->text, '=');
     if (!eq)
         return syntax_error(fp);
-    char key[RB_MODEL_LINE_MAX + 1];
-    snprintf(key, sizeof key, "%.*s", (int)(eq - fp->text), fp->text);
+    char key[RB_MODEL_LINE_MAX + 1]; /* fp->text has at most RB_MODEL_LINE_MAX characters */
+    size_t n = (size_t)(eq - fp->text);
+    memcpy(key, fp->text, n);
+    key[n] = '\0';
     return assign(fp, trim(key), eq + 1);
 }
 
