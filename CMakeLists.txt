@@ -33,7 +33,8 @@ file(GLOB ROTBEAM_LIB_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/src/fe/*.c
      ${PROJECT_SOURCE_DIR}/src/linalg/*.c
      ${PROJECT_SOURCE_DIR}/src/modal/*.c
-     ${PROJECT_SOURCE_DIR}/src/dynamics/*.c)
+     ${PROJECT_SOURCE_DIR}/src/dynamics/*.c
+     ${PROJECT_SOURCE_DIR}/src/control/*.c)
 add_library(rotbeam ${ROTBEAM_LIB_SOURCES})
 target_include_directories(rotbeam
   PUBLIC  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

@@ -315,6 +315,70 @@ void rb_sim_get_stats(const rb_sim *s, rb_sim_stats *st);
 /** The simulation options held by a model ([model], [motion], [initial], [solver], [output]). */
 rb_status rb_model_sim_options(const rb_model *m, rb_sim_options *out, rb_error *err);
 
+
+/* ------------------------------------------------------------------------------------------ */
+/* Linearisation and closed-loop stability                                                    */
+/* ------------------------------------------------------------------------------------------ */
+
+typedef enum rb_verdict {
+    RB_STABLE = 0,   /**< every eigenvalue strictly in the left half plane */
+    RB_MARGINAL = 1, /**< eigenvalues on the imaginary axis (within tolerance), none to the right */
+    RB_UNSTABLE = 2  /**< at least one eigenvalue in the right half plane */
+} rb_verdict;
+
+/** "stable", "marginal", "unstable". */
+const char *rb_verdict_name(rb_verdict v);
+
+typedef struct rb_eigenvalue {
+    double re, im;        /**< the eigenvalue lambda [1/s] (im >= 0: one per conjugate pair) */
+    double frequency;     /**< |lambda| [rad/s] */
+    double damping_ratio; /**< -re / |lambda| (1 for a real negative eigenvalue, 0 on the axis) */
+    int rigid;            /**< |lambda| ~ 0: the rigid-body hub rotation */
+} rb_eigenvalue;
+
+typedef struct rb_stability rb_stability;
+
+/**
+ * Linearises plant + (ideal) controllers about the steady spin at o->speed (the final speed of
+ * a spin-up) and computes the closed-loop eigenvalues. A digital controller is analysed as its
+ * ideal continuous limit (see docs/equations.md).
+ */
+rb_status rb_stability_compute(const rb_params *p, const rb_sim_options *o, rb_stability **out,
+                               rb_error *err);
+void rb_stability_destroy(rb_stability *s);
+/** Number of eigenvalues with im >= 0, sorted by frequency. */
+int rb_stability_count(const rb_stability *s);
+rb_status rb_stability_get(const rb_stability *s, int i, rb_eigenvalue *out);
+rb_verdict rb_stability_verdict(const rb_stability *s);
+/** Index of the least damped non-rigid eigenvalue (-1 if none). */
+int rb_stability_least_damped(const rb_stability *s);
+/**
+ * Effective hub inertia of the closed loop [kg m^2]: the Schur complement of the closed-loop
+ * mass matrix on the hub DOF (I_h + I_b - (1 + g3) C_v M^-1 C_v^T for the ideal MEF loop);
+ * NaN when the hub is not a DOF.
+ */
+double rb_stability_effective_inertia(const rb_stability *s);
+
+/** Linear plant x' = A x + B u, y = C x + D u (open loop, hub free, no controllers). */
+typedef struct rb_plant rb_plant;
+
+/**
+ * Linearises the plant about the steady spin at o->speed with the hub free; inputs
+ * u = (hub torque [N m], piezo moment [N m] at the patch end of o->control.ppf_patch_length),
+ * outputs y = (tip deflection [m], piezo sensor theta(l_p) [rad], root torque S0 R - M0 [N m]).
+ * States are the generalized coordinates q and their rates.
+ */
+rb_status rb_plant_linearize(const rb_params *p, const rb_sim_options *o, rb_plant **out, rb_error *err);
+void rb_plant_destroy(rb_plant *pl);
+/** Dimensions: states, inputs (2), outputs (3). */
+void rb_plant_size(const rb_plant *pl, int *nx, int *nu, int *ny);
+/** Row-major matrix 'A' (nx x nx), 'B' (nx x nu), 'C' (ny x nx) or 'D' (ny x nu); NULL otherwise. */
+const double *rb_plant_matrix(const rb_plant *pl, char which);
+/** Name of state i ("v_3", "theta_3", "u_2", "alpha", "dv_3/dt", ...), input i, output i. */
+const char *rb_plant_state_name(const rb_plant *pl, int i);
+const char *rb_plant_input_name(int i);
+const char *rb_plant_output_name(int i);
+
 #ifdef __cplusplus
 }
 #endif

@@ -350,27 +350,30 @@ rb_status rb_model_set(rb_model *m, const char *assignment, rb_error *err)
 
 /*
  * Files are parsed by inih: ini_parse_stream() with read_line() as its reader and
- * on_key_value() as its handler. Debian's libinih 55 was built with (found by experiment with
- * a probe reader and handler, and in the disassembly of ini_parse_stream; none of it can be
- * changed from here):
+ * on_key_value() as its handler. Debian's libinih 55 was built with (found by experiment: a
+ * probe program feeding ini_parse_stream() one case per option, plus the disassembly of
+ * ini_parse_stream; none of it can be changed from here):
  *   INI_ALLOW_MULTILINE 1              an indented line continues the previous value;
- *   INI_ALLOW_INLINE_COMMENTS 1,       but only a ';' after a blank starts one: "2 ; c" gives
+ *   INI_ALLOW_INLINE_COMMENTS 1,       but only a ';' after whitespace starts one: "2 ; c" gives
  *   INI_INLINE_COMMENT_PREFIXES ";"    "2", while "2;c", "=; c" and "2 # c" stay in the value;
  *   INI_STOP_ON_FIRST_ERROR 0          parsing goes on after an error (handler returning 0 or a
  *                                      line without '='); the result is the first error's line;
  *   INI_CALL_HANDLER_ON_NEW_SECTION 0  a header never reaches the handler, so "[bem]" without
  *                                      keys would pass unnoticed;
  *   INI_ALLOW_NO_VALUE 0               a line without '=' or ':' is an error, no handler call;
- *   INI_MAX_LINE 200                   the reader gets num = 200: 199 characters and the NUL;
+ *   INI_MAX_LINE 200                   the reader gets num = 200: 199 characters and the NUL
+ *                                      (a longer line would come back as several lines);
  *   INI_HANDLER_LINENO                 the .so does pass the line number as a 5th argument, but
  *                                      the installed <ini.h> declares the 4-argument handler
  *                                      (INI_HANDLER_LINENO 0), so it is no interface to rely
  *                                      on: the reader counts the lines.
  * Also hard-wired: ':' separates name and value like '=', a BOM on line 1 is skipped, header
  * lines are not trimmed ("[ beam ]" is section " beam ") and accept trailing text ("[beam] x").
- * Debian made these options writable globals (ini_allow_multiline, ini_max_line, ...). They are
- * process-wide, so setting them would be neither thread-safe nor harmless to other inih users;
- * we leave them alone.
+ * Debian turned most of these options into writable globals (ini_allow_multiline,
+ * ini_max_line, ...; not INI_CALL_HANDLER_ON_NEW_SECTION). They are process-wide, so setting
+ * them would be neither thread-safe nor harmless to other inih users: we leave them at the
+ * values above (the code below would also cope with multiline off, stop-on-first-error or
+ * no-value on, and any line buffer size).
  *
  * Division of the work. read_line() reads the file with getline and counts the lines. It
  *   - refuses over-long lines and NUL bytes, and removes the line end (LF or CRLF), the BOM and
@@ -385,7 +388,8 @@ rb_status rb_model_set(rb_model *m, const char *assignment, rb_error *err)
  *     "a ;b = 1" as a comment; for us ':' and ';' there are part of an, unknown, key), a first
  *     line that still starts with a BOM after ours (inih would skip that one too) and a line
  *     of 200 characters after the indentation (inih's buffer holds 199).
- * Either split ends in assign(), which checks section, key and value against the key table.
+ * Either split ends in assign(), which cuts the value at any ';' (our comment rule: "2.5;c" is
+ * 2.5, inih leaves that to us) and checks section, key and value against the key table.
  * The first error is kept in fp->status (its message in *fp->err); read_line then returns NULL,
  * which ends ini_parse_stream().
  */

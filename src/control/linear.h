@@ -1,0 +1,29 @@
+/*
+ * Linearisation about the steady spin (internal): the dense partial derivatives of the residual
+ * R(q, w, a) of src/dynamics at the steady state q0 (steady stretch, straight beam), w0 (hub speed),
+ * a0 = 0, for the options given (controllers inside the residual as in an ideal run).
+ */
+#ifndef RB_CONTROL_LINEAR_H
+#define RB_CONTROL_LINEAR_H
+
+#include "dynamics/dynamics.h"
+
+typedef struct rb_linear {
+    rb_params p;
+    rb_sim_options o;
+    rb_fe *fe;
+    rb_dyn *d;
+    int N;
+    double *q0, *w0, *a0;
+    double *A, *B, *M; /* N x N row-major: dR/dq, dR/dw, dR/da */
+    double hub_schur;  /* Schur complement of M on the hub DOF (NaN without hub) */
+} rb_linear;
+
+/** o is taken as is except: constant profile at o->speed, no pluck, ideal controllers. */
+rb_status rb_linear_create(const rb_params *p, const rb_sim_options *o, rb_linear **out, rb_error *err);
+void rb_linear_destroy(rb_linear *l);
+
+/** X = M^{-1} Y for an N x k row-major Y (in place); returns 0 on success. */
+int rb_linear_solve_mass(const rb_linear *l, double *Y, int k);
+
+#endif

@@ -1,0 +1,151 @@
+/*
+ * Closed-loop stability about the steady spin. With x = [q; w], the linearised equations
+ * M a + B w + A q = 0 (controllers included) give x' = J x, J = [0 I; -M^{-1}A -M^{-1}B].
+ * The eigenvalues of J are computed as lambda = sigma + 1/mu from the eigenvalues mu of
+ * (J - sigma I)^{-1} (LAPACK dgetrf/dgetri, dgeev), with a real shift sigma below the lowest
+ * frequency: the low modes, whose small damping decides the verdict, then carry errors relative
+ * to themselves instead of to the highest finite-element frequency.
+ * Verdict: unstable if some Re(lambda) > tol |lambda|, marginal if none but some
+ * |Re(lambda)| <= tol |lambda| (undamped modes, the rigid hub rotation), stable otherwise;
+ * tol = 1e-7.
+ */
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "control/linear.h"
+#include "core/error.h"
+
+#define RB_AXIS_TOL 1e-7
+
+struct rb_stability {
+    int n;
+    rb_eigenvalue *ev;
+    rb_verdict verdict;
+    int least;
+    double inertia;
+};
+
+const char *rb_verdict_name(rb_verdict v)
+{
+    switch (v) {
+    case RB_STABLE: return "stable";
+    case RB_MARGINAL: return "marginal";
+    case RB_UNSTABLE: return "unstable";
+    }
+    return "unknown";
+}
+
+void rb_stability_destroy(rb_stability *s)
+{
+    if (!s) return;
+    free(s->ev);
+    free(s);
+}
+int rb_stability_count(const rb_stability *s) { return s->n; }
+rb_verdict rb_stability_verdict(const rb_stability *s) { return s->verdict; }
+int rb_stability_least_damped(const rb_stability *s) { return s->least; }
+double rb_stability_effective_inertia(const rb_stability *s) { return s->inertia; }
+
+rb_status rb_stability_get(const rb_stability *s, int i, rb_eigenvalue *out)
+{
+    if (i < 0 || i >= s->n) return RB_ERR_RANGE;
+    *out = s->ev[i];
+    return RB_OK;
+}
+
+static int by_frequency(const void *a, const void *b)
+{
+    const rb_eigenvalue *x = a, *y = b;
+    if (x->frequency < y->frequency) return -1;
+    if (x->frequency > y->frequency) return 1;
+    return (x->re > y->re) - (x->re < y->re);
+}
+
+rb_status rb_stability_compute(const rb_params *p, const rb_sim_options *o, rb_stability **out, rb_error *err)
+{
+    *out = NULL;
+    rb_linear *l = NULL;
+    rb_status st = rb_linear_create(p, o, &l, err);
+    if (st != RB_OK) return st;
+    const int N = l->N, n2 = 2 * N;
+    rb_stability *s = calloc(1, sizeof *s);
+    double *MA = malloc((size_t)N * 2 * N * sizeof *MA); /* [A B] row-major N x 2N, then M^{-1}[A B] */
+    double *J = malloc((size_t)n2 * n2 * sizeof *J);
+    double *wr = malloc((size_t)n2 * sizeof *wr), *wi = malloc((size_t)n2 * sizeof *wi);
+    lapack_int *ipiv = malloc((size_t)n2 * sizeof *ipiv);
+    if (!s || !MA || !J || !wr || !wi || !ipiv) {
+        st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (stability, %d states)", n2);
+        goto done;
+    }
+    for (int i = 0; i < N; i++)
+        for (int j = 0; j < N; j++) {
+            MA[(size_t)i * 2 * N + j] = l->A[(size_t)i * N + j];
+            MA[(size_t)i * 2 * N + N + j] = l->B[(size_t)i * N + j];
+        }
+    if (rb_linear_solve_mass(l, MA, 2 * N) != 0) {
+        st = rb_error_set(err, RB_ERR_LAPACK, "the closed-loop mass matrix is singular (a controller gain sits "
+                                              "exactly on the effective-inertia bound)");
+        goto done;
+    }
+    const double wref = 1.0 / rb_params_time_scale(p);
+    double sigma = -0.3183 * wref;
+    for (int attempt = 0; attempt < 4; attempt++, sigma *= 1.7) {
+        memset(J, 0, (size_t)n2 * n2 * sizeof *J);
+        for (int i = 0; i < N; i++) {
+            J[(size_t)i * n2 + N + i] = 1.0;
+            for (int j = 0; j < 2 * N; j++) J[(size_t)(N + i) * n2 + j] = -MA[(size_t)i * 2 * N + j];
+        }
+        for (int i = 0; i < n2; i++) J[(size_t)i * n2 + i] -= sigma;
+        if (LAPACKE_dgetrf(LAPACK_ROW_MAJOR, n2, n2, J, n2, ipiv) != 0) continue;
+        if (LAPACKE_dgetri(LAPACK_ROW_MAJOR, n2, J, n2, ipiv) != 0) continue;
+        if (LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', n2, J, n2, wr, wi, NULL, 1, NULL, 1) != 0) continue;
+        st = RB_OK;
+        goto have;
+    }
+    st = rb_error_set(err, RB_ERR_LAPACK, "closed-loop eigenvalue computation failed");
+    goto done;
+have:
+    s->ev = malloc((size_t)n2 * sizeof *s->ev);
+    if (!s->ev) {
+        st = rb_error_set(err, RB_ERR_NOMEM, "out of memory");
+        goto done;
+    }
+    for (int k = 0; k < n2; k++) {
+        const double m2 = wr[k] * wr[k] + wi[k] * wi[k];
+        const double re = sigma + wr[k] / m2, im = -wi[k] / m2; /* 1/mu */
+        if (im < -1e-300) continue;
+        rb_eigenvalue *e = &s->ev[s->n];
+        e->re = re;
+        e->im = fabs(im) < 1e-12 * wref ? 0.0 : im;
+        e->frequency = hypot(re, im);
+        e->rigid = e->frequency < 1e-6 * wref;
+        e->damping_ratio = e->frequency > 0 ? -re / e->frequency : 0.0;
+        s->n++;
+    }
+    qsort(s->ev, (size_t)s->n, sizeof *s->ev, by_frequency);
+    s->verdict = RB_STABLE;
+    s->least = -1;
+    for (int k = 0; k < s->n; k++) {
+        const rb_eigenvalue *e = &s->ev[k];
+        const double tol = RB_AXIS_TOL * e->frequency + 1e-9 * wref;
+        if (e->re > tol) s->verdict = RB_UNSTABLE;
+        else if (e->re >= -tol && s->verdict == RB_STABLE) s->verdict = RB_MARGINAL;
+        if (!e->rigid && (s->least < 0 || e->damping_ratio < s->ev[s->least].damping_ratio)) s->least = k;
+    }
+    s->inertia = l->hub_schur;
+done:
+    free(MA);
+    free(J);
+    free(wr);
+    free(wi);
+    free(ipiv);
+    rb_linear_destroy(l);
+    if (st != RB_OK) {
+        rb_stability_destroy(s);
+        return st;
+    }
+    *out = s;
+    return RB_OK;
+}
