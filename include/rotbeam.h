@@ -359,6 +359,14 @@ int rb_stability_least_damped(const rb_stability *s);
  */
 double rb_stability_effective_inertia(const rb_stability *s);
 
+/**
+ * The largest MEF gain g3 in [0, g3_max] for which the ideal closed loop of o (all other gains as
+ * given) is not unstable, by bisection on the eigenvalue verdict to a relative 1e-6. Returns
+ * RB_ERR_RANGE when already g3 = 0 is unstable.
+ */
+rb_status rb_stability_largest_g3(const rb_params *p, const rb_sim_options *o, double g3_max, double *g3,
+                                  rb_error *err);
+
 /** Linear plant x' = A x + B u, y = C x + D u (open loop, hub free, no controllers). */
 typedef struct rb_plant rb_plant;
 

@@ -149,3 +149,45 @@ done:
     *out = s;
     return RB_OK;
 }
+
+static rb_status verdict_at(const rb_params *p, const rb_sim_options *o, double g3, rb_verdict *v, rb_error *err)
+{
+    rb_sim_options oo = *o;
+    oo.control.mef_g3 = g3;
+    rb_stability *s = NULL;
+    rb_status st = rb_stability_compute(p, &oo, &s, err);
+    if (st == RB_OK) *v = rb_stability_verdict(s);
+    else if (st == RB_ERR_LAPACK) { /* singular closed-loop mass: exactly on the bound, count as unstable */
+        *v = RB_UNSTABLE;
+        st = RB_OK;
+    }
+    rb_stability_destroy(s);
+    return st;
+}
+
+rb_status rb_stability_largest_g3(const rb_params *p, const rb_sim_options *o, double g3_max, double *g3,
+                                  rb_error *err)
+{
+    if (!o->control.mef_enabled) return rb_error_set(err, RB_ERR_INVALID, "largest g3: MEF is not enabled");
+    if (!(g3_max >= 0) || !isfinite(g3_max)) return rb_error_set(err, RB_ERR_RANGE, "largest g3: bad upper end %g", g3_max);
+    rb_verdict v;
+    rb_status st = verdict_at(p, o, g3_max, &v, err);
+    if (st != RB_OK) return st;
+    if (v != RB_UNSTABLE) {
+        *g3 = g3_max;
+        return RB_OK;
+    }
+    st = verdict_at(p, o, 0.0, &v, err);
+    if (st != RB_OK) return st;
+    if (v == RB_UNSTABLE) return rb_error_set(err, RB_ERR_RANGE, "the closed loop is unstable already with g3 = 0");
+    double lo = 0.0, hi = g3_max;
+    while (hi - lo > 1e-6 * hi) {
+        const double mid = 0.5 * (lo + hi);
+        st = verdict_at(p, o, mid, &v, err);
+        if (st != RB_OK) return st;
+        if (v == RB_UNSTABLE) hi = mid;
+        else lo = mid;
+    }
+    *g3 = lo;
+    return RB_OK;
+}
