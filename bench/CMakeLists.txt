@@ -6,4 +6,6 @@ foreach(src ${ROTBEAM_BENCH_SOURCES})
   target_compile_options(${name} PRIVATE ${ROTBEAM_WARN})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE rotbeam PkgConfig::LAPACKE PkgConfig::OPENBLAS m)
+  # the library is static by default: its private dependencies come along
+  target_link_libraries(${name} PRIVATE SUNDIALS::ida SUNDIALS::nvecserial)
 endforeach()
