@@ -716,6 +716,81 @@ static void test_file_layout(void **state)
     unlink(path);
 }
 
+/* Reads text from a temporary file and expects success; returns the resulting parameters. */
+static rb_params text_params(const char *text, size_t len)
+{
+    char path[64];
+    write_temp(path, sizeof path, text, len);
+    rb_model *m = new_model();
+    rb_error err;
+    rb_status s = rb_model_read_ini(m, path, &err);
+    if (s != RB_OK)
+        print_error("%s\n", err.message);
+    assert_int_equal(s, RB_OK);
+    rb_params p = params_of(m);
+    rb_model_destroy(m);
+    unlink(path);
+    return p;
+}
+
+/* The lines Debian's inih build would read differently from the rules of docs/model-file.md. */
+static void test_file_inih_differences(void **state)
+{
+    (void)state;
+    /* an indented line is an ordinary line, never the continuation of the value above it */
+    TEXT_ERROR("[beam]\nlength = 2\n  3\n", 3, RB_ERR_PARSE, "syntax error", "got '3'");
+    TEXT_ERROR("[beam]\nlength = 2\n\tdensity = 0\n", 3, RB_ERR_RANGE, "beam.density = 0", NULL);
+    /* ':' is no separator and ';' before '=' no comment: both are part of the (unknown) key */
+    TEXT_ERROR("[beam]\nlength: 2\n", 2, RB_ERR_PARSE, "expected 'key = value'", "'length: 2'");
+    TEXT_ERROR("[beam]\na:b = 2\n", 2, RB_ERR_UNKNOWN_KEY, "unknown key beam.a:b", NULL);
+    TEXT_ERROR("[beam]\nx ;y = 2\n", 2, RB_ERR_UNKNOWN_KEY, "unknown key beam.x ;y", NULL);
+    TEXT_ERROR("a:b = 2\n", 1, RB_ERR_PARSE, "key 'a:b' before any [section] header", NULL);
+    TEXT_ERROR("[beam]\nlength = 1:2\n", 2, RB_ERR_INVALID, "beam.length = 1:2: not a number",
+               NULL);
+    /* ';' right after '=' starts a comment too, '=' inside the value is part of it */
+    TEXT_ERROR("[beam]\nlength =; c\n", 2, RB_ERR_INVALID, "beam.length: missing value", NULL);
+    TEXT_ERROR("[beam]\nlength = = 2\n", 2, RB_ERR_INVALID, "beam.length = = 2: not a number",
+               NULL);
+    /* an unknown section is reported even with no key after it, at the end of the file */
+    TEXT_ERROR("[beam]\nlength = 2\n[bem]\n", 3, RB_ERR_UNKNOWN_KEY, "unknown section [bem]",
+               "did you mean [beam]?");
+    TEXT_ERROR("[beam]\nlength = 2\n[ bem ] ; c", 3, RB_ERR_UNKNOWN_KEY, "unknown section [bem]",
+               NULL);
+    /* a line without '=' is an error also as the last line without a newline, and it is the
+     * first error that is reported, not a later one */
+    TEXT_ERROR("[beam]\nlength 2", 2, RB_ERR_PARSE, "got 'length 2'", NULL);
+    TEXT_ERROR("[beam]\r\n\r\n; c\r\ndensity 2700 ; c\r\nlength = -1\r\nfoo\r\n", 4, RB_ERR_PARSE,
+               "got 'density 2700 ; c'", NULL);
+    TEXT_ERROR("[beam]\n[mesh\nlength = -1\n", 2, RB_ERR_PARSE, "unterminated section header",
+               NULL);
+    /* a BOM only counts at the very start of the file */
+    TEXT_ERROR("\xEF\xBB\xBF\xEF\xBB\xBF[beam]\n", 1, RB_ERR_PARSE, "syntax error", NULL);
+    TEXT_ERROR("[beam]\n\xEF\xBB\xBFlength = 2\n", 2, RB_ERR_UNKNOWN_KEY, "unknown key beam.",
+               NULL);
+
+    /* lines of 199 and 200 characters (inih's own buffer holds 199) are read whole */
+    char text[512];
+    int n = snprintf(text, sizeof text, "[beam]\nlength = 2.5 ;%*s\n", 200 - 14, "x");
+    assert_int_equal(n, 7 + 200 + 1);
+    assert_true(text_params(text, (size_t)n).beam.length == 2.5);
+    n = snprintf(text, sizeof text, "[beam]\n length = 2.5;%*s\n", 199 - 13, "x");
+    assert_int_equal(n, 7 + 200 + 1); /* 199 characters after the indentation */
+    assert_true(text_params(text, (size_t)n).beam.length == 2.5);
+    n = snprintf(text, sizeof text, "[beam]\nlength = %0*d3\n", 200 - 10, 0); /* 000...03 */
+    assert_int_equal(n, 7 + 200 + 1);
+    assert_true(text_params(text, (size_t)n).beam.length == 3.0);
+    n = snprintf(text, sizeof text, "[beam]\n;%*s\n[hub]\nradius = 0\n", 199, "x");
+    assert_true(text_params(text, (size_t)n).hub.radius == 0.0);
+    n = snprintf(text, sizeof text, "[beam]\nlength = 1.1x ;%*s\n", 200 - 15, "x");
+    expect_text_error(text, (size_t)n, 2, RB_ERR_INVALID, "beam.length = 1.1x: not a number",
+                      NULL);
+    n = snprintf(text, sizeof text, "[beam]\nlength 2 ;%*s\n", 200 - 10, "x");
+    expect_text_error(text, (size_t)n, 2, RB_ERR_PARSE, "syntax error: expected", NULL);
+    n = snprintf(text, sizeof text, "[beam]\nlength = 2\nlength = 3 ;%*s\n", 200 - 12, "x");
+    expect_text_error(text, (size_t)n, 3, RB_ERR_INVALID, "duplicate key beam.length",
+                      "already set at line 2");
+}
+
 /* The reference in docs/ lists every key, and the examples/ copies read like the test data. */
 static void test_docs_and_examples(void **state)
 {
@@ -769,6 +844,7 @@ int main(void)
         cmocka_unit_test(test_file_missing),
         cmocka_unit_test(test_file_syntax_details),
         cmocka_unit_test(test_file_layout),
+        cmocka_unit_test(test_file_inih_differences),
         cmocka_unit_test(test_docs_and_examples),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
