@@ -25,6 +25,7 @@
 struct rb_integrator {
     const rb_dyn *d;
     rb_sim_stats base; /* counts before the last restart */
+    long max_steps;    /* for the whole run */
     int restarts;
     int N;
     rb_bordered *S, *T;
@@ -164,6 +165,15 @@ static int ls_free(SUNLinearSolver S)
     return 0;
 }
 
+/* IDAGetReturnFlagName returns a malloc'ed string: copy it and free it */
+static const char *flag_name(int flag, char *buf, size_t n)
+{
+    char *s = IDAGetReturnFlagName(flag);
+    snprintf(buf, n, "%s", s ? s : "IDA_UNKNOWN");
+    free(s);
+    return buf;
+}
+
 static void silent_errors(int code, const char *module, const char *function, char *msg, void *user)
 {
     (void)code;
@@ -259,10 +269,12 @@ rb_status rb_integrator_create(const rb_dyn *d, const double *q0, const double *
             N_VDestroy(id);
         }
     }
-    if (!flag) flag = IDASetMaxNumSteps(it->ida, o->max_steps > 0 ? o->max_steps : 500000);
+    it->max_steps = o->max_steps > 0 ? o->max_steps : 500000;
+    if (!flag) flag = IDASetMaxNumSteps(it->ida, it->max_steps);
     if (flag) {
+        char name[64];
         rb_status st = rb_error_set(err, RB_ERR_SOLVER, "IDA set-up failed: %s (%s)",
-                                    IDAGetReturnFlagName(flag), it->msg);
+                                    flag_name(flag, name, sizeof name), it->msg);
         rb_integrator_destroy(it);
         return st;
     }
@@ -287,12 +299,19 @@ rb_status rb_integrator_advance(rb_integrator *it, double tout, int stop, double
     if (flag < 0) {
         sunrealtype tcur = tret;
         IDAGetCurrentTime(it->ida, &tcur);
+        char name[64];
         return rb_error_set(err, RB_ERR_SOLVER, "integration stopped at t = %.9g s: %s%s%s", (double)tcur,
-                            IDAGetReturnFlagName(flag), it->msg[0] ? ": " : "", it->msg);
+                            flag_name(flag, name, sizeof name), it->msg[0] ? ": " : "", it->msg);
     }
     for (int i = 0; i < 2 * it->N; i++)
         if (!isfinite(Y[i]))
             return rb_error_set(err, RB_ERR_NONFINITE, "non-finite value in the state at t = %.9g s", tret);
+    rb_sim_stats st;
+    rb_integrator_stats(it, &st);
+    if (st.steps >= it->max_steps && tret < it->d->o.duration)
+        return rb_error_set(err, RB_ERR_SOLVER,
+                            "integration stopped at t = %.9g s: the step limit solver.max_steps = %ld was reached",
+                            tret, it->max_steps);
     return RB_OK;
 }
 
@@ -312,7 +331,10 @@ rb_status rb_integrator_reinit(rb_integrator *it, double t, const double *a, rb_
     it->base.error_test_fails += before.error_test_fails;
     it->restarts++;
     int flag = IDAReInit(it->ida, t, it->y, it->yp);
-    if (flag) return rb_error_set(err, RB_ERR_SOLVER, "IDA restart at t = %.9g s failed: %s", t, IDAGetReturnFlagName(flag));
+    char name[64];
+    if (flag)
+        return rb_error_set(err, RB_ERR_SOLVER, "IDA restart at t = %.9g s failed: %s", t,
+                            flag_name(flag, name, sizeof name));
     return RB_OK;
 }
 
