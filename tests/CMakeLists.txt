@@ -1,4 +1,5 @@
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+find_package(Threads REQUIRED)
 
 # Every tests/test_*.c is one cmocka program and one ctest test. They may include the
 # library's private headers (src/) to test internals against independent references.
@@ -11,7 +12,8 @@ foreach(src ${ROTBEAM_TEST_SOURCES})
       ROTBEAM_CLI="$<TARGET_FILE:rotbeam_cli>")
   target_compile_options(${name} PRIVATE ${ROTBEAM_WARN})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(${name} PRIVATE rotbeam PkgConfig::CMOCKA PkgConfig::LAPACKE PkgConfig::OPENBLAS m)
+  target_link_libraries(${name} PRIVATE rotbeam PkgConfig::CMOCKA PkgConfig::LAPACKE PkgConfig::OPENBLAS
+                        SUNDIALS::ida SUNDIALS::nvecserial Threads::Threads m)
   add_dependencies(${name} rotbeam_cli)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES TIMEOUT 600)
