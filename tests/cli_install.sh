@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# cmake --install into a temporary prefix, then build and run a small program against the
+# installed header, library and pkg-config file, and run the installed CLI.
+# Usage: bash tests/cli_install.sh <rotbeam binary> <tests/data dir>
+set -u
+bin=$1
+build=$(dirname "$bin")
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0 fail=0
+check() { if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: $*"; fi; }
+
+check cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
+check test -f "$tmp/prefix/include/rotbeam.h"
+check test -x "$tmp/prefix/bin/rotbeam"
+pc=$(ls "$tmp"/prefix/lib*/pkgconfig/rotbeam.pc 2>/dev/null | head -n 1)
+check test -n "$pc"
+cat > "$tmp/use.c" <<'C'
+#include <math.h>
+#include <stdio.h>
+#include <rotbeam.h>
+int main(void)
+{
+    rb_params p;
+    rb_params_default(&p);
+    rb_modal_options o;
+    rb_modal_options_default(&o);
+    o.count = 1;
+    rb_modal *m = NULL;
+    double w;
+    if (rb_modal_create(&p, &o, &m, NULL) != RB_OK || rb_modal_solve(m, 0.0, &w, NULL, NULL, NULL) != RB_OK) return 1;
+    rb_modal_destroy(m);
+    printf("%s %.2f\n", rb_version(), w);
+    return fabs(w - 4.30) < 0.01 ? 0 : 1;
+}
+C
+flags=$(PKG_CONFIG_PATH=$(dirname "$pc") pkg-config --static --cflags --libs rotbeam)
+check cc -std=c17 -o "$tmp/use" "$tmp/use.c" $flags
+check "$tmp/use"
+check "$tmp/prefix/bin/rotbeam" version
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
