@@ -127,7 +127,15 @@ typedef struct rb_key_info {
     const char *unit;     /**< "kg/m^3" */
     const char *range;    /**< "> 0" */
     const char *doc;      /**< one line */
-    double default_value; /**< Table 1 value (NaN when the key has no default, e.g. width/height alternatives) */
+    double default_value; /**< Table 1 value (NaN when the key has no fixed default: a path, or a
+                               value derived from other keys such as ppf.patch_length); the word
+                               index of a choice, 0 or 1 for a boolean */
+    const char *type;     /**< "real", "integer", "boolean", "choice" or "path" */
+    const char *choices;  /**< a choice's words, "full|simplified|linear" (value = index of the
+                               word); NULL for the other types */
+    const char *default_text; /**< the default as written in a file for booleans and choices
+                                   ("full", "false"); NULL for the other types (see
+                                   default_value) */
 } rb_key_info;
 int rb_model_key_count(void);
 /** Fills info for key i in 0..rb_model_key_count()-1. */
@@ -312,7 +320,17 @@ rb_status rb_sim_run(rb_sim *s, rb_sample_fn sample, void *user, rb_progress_fn 
                      rb_error *err);
 void rb_sim_get_stats(const rb_sim *s, rb_sim_stats *st);
 
-/** The simulation options held by a model ([model], [motion], [initial], [solver], [output]). */
+/**
+ * The simulation options held by a model: [model], [motion], [initial], [solver], [output],
+ * [ppf], [mef], [control] and the Rayleigh damping of [beam], every key that was not set at its
+ * default (those of rb_sim_options_default; ppf.patch_length defaults to beam.length / 10 of
+ * the model). Checks output.step <= output.duration, 0 < ppf.patch_length < beam.length and
+ * control.delay > 0 only with control.sample_time > 0, with messages naming the keys and where
+ * they were set, then rb_sim_options_check. The torque table of motion.torque_file (torque_t,
+ * torque_v, torque_n; NULL/0 without one) points into the model: valid until the model is
+ * destroyed or motion.torque_file is set again. Unlike rb_model_params it does not check the
+ * physical keys; call both.
+ */
 rb_status rb_model_sim_options(const rb_model *m, rb_sim_options *out, rb_error *err);
 
 

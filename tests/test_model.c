@@ -67,12 +67,56 @@ static void assert_params_equal(const rb_params *a, const rb_params *b)
     assert_int_equal(a->elements, b->elements);
 }
 
+static rb_sim_options sim_of(const rb_model *m)
+{
+    rb_sim_options o;
+    rb_error err;
+    rb_status s = rb_model_sim_options(m, &o, &err);
+    if (s != RB_OK)
+        print_error("rb_model_sim_options: %s\n", err.message);
+    assert_int_equal(s, RB_OK);
+    return o;
+}
+
+static void assert_sim_equal(const rb_sim_options *a, const rb_sim_options *b)
+{
+    assert_int_equal(a->model, b->model);
+    assert_int_equal(a->profile, b->profile);
+    assert_true(a->speed == b->speed);
+    assert_true(a->spinup_time == b->spinup_time);
+    assert_true(a->torque == b->torque);
+    assert_true(a->torque_t == b->torque_t);
+    assert_true(a->torque_v == b->torque_v);
+    assert_int_equal(a->torque_n, b->torque_n);
+    assert_true(a->tip_deflection == b->tip_deflection);
+    assert_true(a->rtol == b->rtol);
+    assert_true(a->atol == b->atol);
+    assert_true(a->duration == b->duration);
+    assert_true(a->step == b->step);
+    assert_true(a->max_steps == b->max_steps);
+    const rb_control_options *c = &a->control, *d = &b->control;
+    assert_int_equal(c->ppf_enabled, d->ppf_enabled);
+    assert_true(c->ppf_gain == d->ppf_gain);
+    assert_true(c->ppf_damping == d->ppf_damping);
+    assert_true(c->ppf_frequency == d->ppf_frequency);
+    assert_true(c->ppf_patch_length == d->ppf_patch_length);
+    assert_int_equal(c->mef_enabled, d->mef_enabled);
+    assert_true(c->mef_g1 == d->mef_g1);
+    assert_true(c->mef_g2 == d->mef_g2);
+    assert_true(c->mef_g3 == d->mef_g3);
+    assert_true(c->sample_time == d->sample_time);
+    assert_true(c->delay == d->delay);
+    assert_true(c->damping_mass == d->damping_mass);
+    assert_true(c->damping_stiffness == d->damping_stiffness);
+}
+
 /* Applies `assignment` and expects it to fail with `status` and a message with every part. */
 static void expect_set_error(const char *assignment, rb_status status, const char *part1,
                              const char *part2)
 {
     rb_model *m = new_model();
     rb_params before = params_of(m);
+    rb_sim_options sim_before = sim_of(m);
     rb_error err = {RB_OK, ""};
     rb_status s = rb_model_set(m, assignment, &err);
     if (s != status)
@@ -89,6 +133,8 @@ static void expect_set_error(const char *assignment, rb_status status, const cha
         assert_contains(err.message, part2);
     rb_params after = params_of(m); /* a failed set leaves the model unchanged */
     assert_params_equal(&before, &after);
+    rb_sim_options sim_after = sim_of(m);
+    assert_sim_equal(&sim_before, &sim_after);
     rb_model_destroy(m);
 }
 
@@ -108,6 +154,7 @@ static void expect_file_error(const char *path, int line, rb_status status, cons
 {
     rb_model *m = new_model();
     rb_params before = params_of(m);
+    rb_sim_options sim_before = sim_of(m);
     rb_error err = {RB_OK, ""};
     rb_status s = rb_model_read_ini(m, path, &err);
     if (s != status)
@@ -127,6 +174,8 @@ static void expect_file_error(const char *path, int line, rb_status status, cons
         assert_contains(err.message, part2);
     rb_params after = params_of(m); /* a failed read leaves the model unchanged */
     assert_params_equal(&before, &after);
+    rb_sim_options sim_after = sim_of(m);
+    assert_sim_equal(&sim_before, &sim_after);
     rb_model_destroy(m);
 }
 
@@ -197,6 +246,10 @@ static void test_table1_file_equals_defaults(void **state)
     rb_params p = params_of(m), d;
     rb_params_default(&d);
     assert_params_equal(&p, &d);
+    /* its time-domain sections spell out the defaults too */
+    rb_sim_options o = sim_of(m), od;
+    rb_sim_options_default(&od);
+    assert_sim_equal(&o, &od);
     rb_model_destroy(m);
 }
 
@@ -268,7 +321,7 @@ static void test_params_check(void **state)
 static void test_key_table(void **state)
 {
     (void)state;
-    assert_int_equal(rb_model_key_count(), 10);
+    assert_int_equal(rb_model_key_count(), 35);
     assert_int_equal(rb_model_key_count(), RB_KEY_COUNT);
     rb_params d;
     rb_params_default(&d);
@@ -282,7 +335,19 @@ static void test_key_table(void **state)
         assert_true(info.unit && info.unit[0]);
         assert_true(info.range && info.range[0]);
         assert_true(info.doc && strlen(info.doc) > 10);
-        assert_true(isfinite(info.default_value));
+        const rb_key_def *kd = rb_key_get((rb_key_id)i);
+        /* no fixed default only for the path and for the patch length (beam.length / 10) */
+        bool no_default = kd->type == RB_KEY_PATH || i == RB_KEY_PPF_PATCH_LENGTH;
+        if (no_default) {
+            assert_true(isnan(info.default_value));
+            assert_non_null(strstr(info.doc, "default"));
+        } else {
+            assert_true(isfinite(info.default_value));
+        }
+        assert_string_equal(info.type, rb_key_type_name(kd->type));
+        bool worded = kd->type == RB_KEY_BOOL || kd->type == RB_KEY_CHOICE;
+        assert_int_equal(info.default_text != NULL, worded);
+        assert_int_equal(info.choices != NULL, kd->type == RB_KEY_CHOICE);
         /* lower-case names, no duplicates, sections contiguous */
         for (const char *c = info.key; *c; c++)
             assert_true((*c >= 'a' && *c <= 'z') || (*c >= '0' && *c <= '9') || *c == '_');
@@ -301,21 +366,63 @@ static void test_key_table(void **state)
         /* the default is valid and round-trips through a --set style assignment */
         const rb_key_def *k = rb_key_find(info.section, info.key);
         assert_non_null(k);
-        assert_true(rb_key_in_range(k, info.default_value));
-        assert_true(rb_key_value(k, &dv) == info.default_value);
+        assert_true(k == kd);
+        if (!no_default) {
+            assert_true(rb_key_in_range(k, info.default_value));
+            assert_true(rb_key_value(k, &dv) == info.default_value);
+        }
     }
-    /* rb_params holds everything but the rectangle sides */
+    /* rb_params holds the physical keys of [beam], [hub] and [mesh] but the rectangle sides and
+     * the damping; nothing of the other sections */
     for (int i = 0; i < RB_KEY_COUNT; i++) {
         const rb_key_def *k = rb_key_get((rb_key_id)i);
         bool side = i == RB_KEY_BEAM_WIDTH || i == RB_KEY_BEAM_HEIGHT;
-        assert_int_equal(k->in_params, !side);
+        bool damping = i == RB_KEY_BEAM_DAMPING_MASS || i == RB_KEY_BEAM_DAMPING_STIFFNESS;
+        bool physical = strcmp(k->section, "beam") == 0 || strcmp(k->section, "hub") == 0 ||
+                        strcmp(k->section, "mesh") == 0;
+        assert_int_equal(k->in_params, physical && !side && !damping);
         assert_int_equal(rb_key_index(k), i);
     }
+    /* the words of booleans and choices */
+    const rb_key_def *type = rb_key_get(RB_KEY_MODEL_TYPE);
+    assert_string_equal(type->range.words, "full|simplified|linear");
+    assert_int_equal(rb_key_word_index(type, "linear", 6), RB_MODEL_LINEAR);
+    assert_int_equal(rb_key_word_index(type, "simplified", 10), RB_MODEL_SIMPLIFIED);
+    assert_int_equal(rb_key_word_index(type, "full", 3), -1);
+    assert_string_equal(rb_key_word_of(type, RB_MODEL_SIMPLIFIED), "simplified");
+    assert_null(rb_key_word_of(type, 3));
+    const rb_key_def *profile = rb_key_get(RB_KEY_MOTION_PROFILE);
+    assert_int_equal(rb_key_word_value(profile, rb_key_word_index(profile, "spinup", 6)),
+                     RB_MOTION_SPINUP);
+    assert_int_equal(rb_key_word_value(profile, rb_key_word_index(profile, "torque", 6)),
+                     RB_MOTION_TORQUE);
+    const rb_key_def *on = rb_key_get(RB_KEY_PPF_ENABLED);
+    const char *truths[] = {"true", "yes", "on", "1"}, *lies[] = {"false", "no", "off", "0"};
+    for (int i = 0; i < 4; i++) {
+        int t = rb_key_word_index(on, truths[i], strlen(truths[i]));
+        int f = rb_key_word_index(on, lies[i], strlen(lies[i]));
+        assert_true(rb_key_word_value(on, t) == 1);
+        assert_true(rb_key_word_value(on, f) == 0);
+    }
+    assert_string_equal(rb_key_word_of(on, 0), "false");
+    assert_string_equal(rb_key_word_of(on, 1), "true");
+    assert_null(rb_key_word_of(rb_key_get(RB_KEY_BEAM_LENGTH), 0));
+    assert_int_equal(rb_key_word_index(rb_key_get(RB_KEY_BEAM_LENGTH), "1", 1), -1);
     assert_null(rb_key_get(RB_KEY_COUNT));
     rb_key_info info;
     assert_int_equal(rb_model_key_info(-1, &info), RB_ERR_INVALID);
     assert_int_equal(rb_model_key_info(rb_model_key_count(), &info), RB_ERR_INVALID);
     assert_int_equal(rb_model_key_info(0, NULL), RB_ERR_INVALID);
+}
+
+/* The number that the text at *s starts with (after blanks), advancing *s past it. */
+static double text_number(const char **s)
+{
+    char *end;
+    double v = strtod(*s, &end);
+    assert_true(end != *s);
+    *s = end;
+    return v;
 }
 
 /* The range text of every key says what the numbers say. */
@@ -325,6 +432,79 @@ static void test_range_texts_match_numbers(void **state)
     for (int i = 0; i < RB_KEY_COUNT; i++) {
         const rb_key_def *k = rb_key_get((rb_key_id)i);
         const rb_key_range *r = &k->range;
+        const char *t = r->text;
+        if (k->type == RB_KEY_PATH) {
+            assert_string_equal(t, "CSV file (time,torque)");
+            continue;
+        }
+        if (k->type == RB_KEY_BOOL || k->type == RB_KEY_CHOICE) {
+            /* "a, b, c" lists the words; a choice's values are 0 .. n-1, a boolean's 0 and 1 */
+            char want[128] = "", words[128] = "";
+            int n = 0;
+            for (; r->word[n]; n++) {
+                snprintf(want + strlen(want), sizeof want - strlen(want), "%s%s", n ? ", " : "",
+                         r->word[n]);
+                snprintf(words + strlen(words), sizeof words - strlen(words), "%s%s",
+                         n ? "|" : "", r->word[n]);
+            }
+            assert_string_equal(t, want);
+            assert_true(r->min == 0 && r->min_inclusive && r->max_inclusive);
+            if (k->type == RB_KEY_CHOICE) {
+                assert_string_equal(r->words, words);
+                assert_true(r->max == n - 1);
+            } else {
+                assert_null(r->words);
+                assert_int_equal(n, 8);
+                assert_true(r->max == 1);
+            }
+            continue;
+        }
+        assert_null(r->words);
+        assert_null(r->word[0]);
+        if (k->type == RB_KEY_INT) {
+            assert_true(strncmp(t, "integer ", 8) == 0);
+            t += 8;
+        }
+        if (strcmp(t, "finite") == 0) {
+            assert_true(isinf(r->min) && r->min < 0 && isinf(r->max) && r->max > 0);
+            assert_false(r->min_inclusive || r->max_inclusive);
+            assert_false(rb_key_in_range(k, INFINITY));
+            assert_false(rb_key_in_range(k, -INFINITY));
+        } else if (isinf(r->max)) {
+            /* "> a" or ">= a" */
+            const char *op = r->min_inclusive ? ">= " : "> ";
+            assert_true(strncmp(t, op, strlen(op)) == 0);
+            t += strlen(op);
+            assert_true(text_number(&t) == r->min);
+            assert_string_equal(t, "");
+        } else if (r->min_inclusive) {
+            /* "a .. b", both inclusive */
+            assert_true(text_number(&t) == r->min);
+            assert_true(strncmp(t, " .. ", 4) == 0);
+            t += 4;
+            assert_true(text_number(&t) == r->max);
+            assert_string_equal(t, "");
+            assert_true(r->max_inclusive);
+        } else {
+            /* "> a and < b", both exclusive */
+            assert_true(strncmp(t, "> ", 2) == 0);
+            t += 2;
+            assert_true(text_number(&t) == r->min);
+            assert_true(strncmp(t, " and < ", 7) == 0);
+            t += 7;
+            assert_true(text_number(&t) == r->max);
+            assert_string_equal(t, "");
+            assert_false(r->max_inclusive);
+            assert_false(rb_key_in_range(k, r->max));
+        }
+        /* the boundary behaves as the text says */
+        assert_int_equal(rb_key_in_range(k, r->min), r->min_inclusive);
+        assert_false(rb_key_in_range(k, NAN));
+    }
+    /* the old form of the check, for the keys the %g form fits */
+    for (int i = 0; i <= RB_KEY_MESH_ELEMENTS; i++) {
+        const rb_key_def *k = rb_key_get((rb_key_id)i);
+        const rb_key_range *r = &k->range;
         char want[128];
         const char *type = k->type == RB_KEY_INT ? "integer " : "";
         if (isinf(r->max))
@@ -332,11 +512,6 @@ static void test_range_texts_match_numbers(void **state)
         else
             snprintf(want, sizeof want, "%s%g .. %g", type, r->min, r->max);
         assert_string_equal(r->text, want);
-        if (!isinf(r->max))
-            assert_true(r->min_inclusive && r->max_inclusive);
-        /* the boundary behaves as the text says */
-        assert_int_equal(rb_key_in_range(k, r->min), r->min_inclusive);
-        assert_false(rb_key_in_range(k, NAN));
     }
 }
 
@@ -346,22 +521,49 @@ static void test_every_key_settable(void **state)
     for (int i = 0; i < rb_model_key_count(); i++) {
         rb_key_info info;
         rb_model_key_info(i, &info);
+        const rb_key_def *k = rb_key_find(info.section, info.key);
         rb_model *m = new_model();
         rb_error err;
-        char value[64];
-        snprintf(value, sizeof value, "%.17g", info.default_value);
+        char value[256];
+        if (info.default_text)
+            snprintf(value, sizeof value, "%s", info.default_text);
+        else if (k->type == RB_KEY_PATH)
+            snprintf(value, sizeof value, "%s", DATA("torque_ramp.csv"));
+        else if (isnan(info.default_value))
+            snprintf(value, sizeof value, "0.05"); /* ppf.patch_length */
+        else
+            snprintf(value, sizeof value, "%.17g", info.default_value);
         rb_status s = rb_model_set_key(m, info.section, info.key, value, "test", 1, &err);
         if (s != RB_OK)
             print_error("%s.%s = %s: %s\n", info.section, info.key, value, err.message);
         assert_int_equal(s, RB_OK);
-        /* below the minimum is always refused, with the range text in the message */
-        const rb_key_def *k = rb_key_find(info.section, info.key);
-        snprintf(value, sizeof value, "%.17g", k->range.min - 1.0);
-        assert_int_equal(rb_model_set_key(m, info.section, info.key, value, "test", 7, &err),
-                         RB_ERR_RANGE);
-        assert_contains(err.message, "test:7: ");
-        assert_contains(err.message, info.key);
-        assert_contains(err.message, info.range);
+        if (k->type == RB_KEY_BOOL || k->type == RB_KEY_CHOICE) {
+            /* a word that is none of the key's: refused, with the words in the message */
+            assert_int_equal(rb_model_set_key(m, info.section, info.key, "xyzzy", "test", 7, &err),
+                             RB_ERR_INVALID);
+            assert_contains(err.message, "test:7: ");
+            assert_contains(err.message, info.key);
+            assert_contains(err.message, info.range);
+            assert_contains(err.message,
+                            k->type == RB_KEY_BOOL ? "not a boolean" : "unknown value");
+        } else if (k->type == RB_KEY_PATH) {
+            assert_int_equal(rb_model_set_key(m, info.section, info.key, "/nonexistent/t.csv",
+                                              "test", 7, &err),
+                             RB_ERR_IO);
+            assert_contains(err.message, "test:7: ");
+            assert_contains(err.message, info.key);
+        } else {
+            /* below the minimum is always refused, with the range text in the message */
+            if (isinf(k->range.min))
+                snprintf(value, sizeof value, "-inf");
+            else
+                snprintf(value, sizeof value, "%.17g", k->range.min - 1.0);
+            assert_int_equal(rb_model_set_key(m, info.section, info.key, value, "test", 7, &err),
+                             RB_ERR_RANGE);
+            assert_contains(err.message, "test:7: ");
+            assert_contains(err.message, info.key);
+            assert_contains(err.message, info.range);
+        }
         rb_model_destroy(m);
     }
 }
@@ -469,8 +671,10 @@ static void test_set_errors(void **state)
                      "keys of [beam]: density, youngs_modulus");
     expect_set_error("bem.length=2", RB_ERR_UNKNOWN_KEY, "unknown section [bem]",
                      "did you mean beam.length?");
-    expect_set_error("solver.steps=2", RB_ERR_UNKNOWN_KEY, "unknown section [solver]",
+    expect_set_error("plot.steps=2", RB_ERR_UNKNOWN_KEY, "unknown section [plot]",
                      "known sections: beam, hub, mesh");
+    expect_set_error("solver.steps=2", RB_ERR_UNKNOWN_KEY, "unknown key solver.steps",
+                     "(did you mean solver.max_steps?)");
     expect_set_error("BEAM.length=2", RB_ERR_UNKNOWN_KEY, "unknown section [BEAM]", NULL);
     /* syntax */
     expect_set_error("beam.length", RB_ERR_PARSE, "expected section.key=value", NULL);
@@ -791,6 +995,655 @@ static void test_file_inih_differences(void **state)
                       "already set at line 2");
 }
 
+/* ---- the time-domain keys --------------------------------------------------------------- */
+
+static void test_sim_defaults(void **state)
+{
+    (void)state;
+    rb_model *m = new_model();
+    rb_sim_options o = sim_of(m), d;
+    rb_sim_options_default(&d);
+    assert_sim_equal(&o, &d);
+    assert_null(o.torque_t);
+    assert_int_equal(o.torque_n, 0);
+    /* the key table states the same defaults */
+    rb_control_options c;
+    rb_control_options_default(&c, RB_T1_LENGTH);
+    struct {
+        rb_key_id id;
+        double value;
+    } defaults[] = {
+        {RB_KEY_MODEL_TYPE, d.model},
+        {RB_KEY_MOTION_PROFILE, d.profile},
+        {RB_KEY_MOTION_SPEED, d.speed},
+        {RB_KEY_MOTION_SPINUP_TIME, d.spinup_time},
+        {RB_KEY_MOTION_TORQUE, d.torque},
+        {RB_KEY_INITIAL_TIP_DEFLECTION, d.tip_deflection},
+        {RB_KEY_SOLVER_RTOL, d.rtol},
+        {RB_KEY_SOLVER_ATOL, d.atol},
+        {RB_KEY_SOLVER_MAX_STEPS, (double)d.max_steps},
+        {RB_KEY_OUTPUT_DURATION, d.duration},
+        {RB_KEY_OUTPUT_STEP, d.step},
+        {RB_KEY_PPF_ENABLED, c.ppf_enabled},
+        {RB_KEY_PPF_GAIN, c.ppf_gain},
+        {RB_KEY_PPF_DAMPING, c.ppf_damping},
+        {RB_KEY_PPF_FREQUENCY, c.ppf_frequency},
+        {RB_KEY_MEF_ENABLED, c.mef_enabled},
+        {RB_KEY_MEF_G1, c.mef_g1},
+        {RB_KEY_MEF_G2, c.mef_g2},
+        {RB_KEY_MEF_G3, c.mef_g3},
+        {RB_KEY_CONTROL_SAMPLE_TIME, c.sample_time},
+        {RB_KEY_CONTROL_DELAY, c.delay},
+        {RB_KEY_BEAM_DAMPING_MASS, c.damping_mass},
+        {RB_KEY_BEAM_DAMPING_STIFFNESS, c.damping_stiffness},
+    };
+    for (size_t i = 0; i < sizeof defaults / sizeof defaults[0]; i++) {
+        rb_key_info info;
+        assert_int_equal(rb_model_key_info((int)defaults[i].id, &info), RB_OK);
+        if (info.default_value != defaults[i].value)
+            print_error("%s.%s: default %g, rb_sim_options_default %g\n", info.section, info.key,
+                        info.default_value, defaults[i].value);
+        assert_true(info.default_value == defaults[i].value);
+    }
+    assert_true(c.ppf_patch_length == RB_PPF_PATCH_FRACTION * RB_T1_LENGTH);
+    rb_key_info info;
+    rb_model_key_info(RB_KEY_MODEL_TYPE, &info);
+    assert_string_equal(info.type, "choice");
+    assert_string_equal(info.choices, "full|simplified|linear");
+    assert_string_equal(info.default_text, "full");
+    assert_string_equal(info.range, "full, simplified, linear");
+    rb_model_key_info(RB_KEY_MOTION_PROFILE, &info);
+    assert_string_equal(info.choices, "constant|spinup|torque");
+    assert_string_equal(info.default_text, "constant");
+    rb_model_key_info(RB_KEY_MEF_ENABLED, &info);
+    assert_string_equal(info.type, "boolean");
+    assert_null(info.choices);
+    assert_string_equal(info.default_text, "false");
+    assert_string_equal(info.range, "true, false, yes, no, on, off, 1, 0");
+    rb_model_key_info(RB_KEY_MOTION_TORQUE_FILE, &info);
+    assert_string_equal(info.type, "path");
+    assert_null(info.default_text);
+    rb_model_key_info(RB_KEY_SOLVER_MAX_STEPS, &info);
+    assert_string_equal(info.type, "integer");
+    rb_model_key_info(RB_KEY_SOLVER_RTOL, &info);
+    assert_string_equal(info.type, "real");
+    assert_null(info.default_text);
+
+    rb_error err;
+    assert_int_equal(rb_model_sim_options(NULL, &o, &err), RB_ERR_INVALID);
+    assert_contains(err.message, "rb_model_sim_options");
+    assert_int_equal(rb_model_sim_options(m, NULL, &err), RB_ERR_INVALID);
+    assert_int_equal(rb_model_sim_options(m, &o, NULL), RB_OK);
+    rb_model_destroy(m);
+}
+
+static void test_sim_keys_set(void **state)
+{
+    (void)state;
+    rb_model *m = new_model();
+    const char *sets[] = {
+        "model.type=simplified",     "motion.profile=spinup",     "motion.speed=-2.5",
+        "motion.spinup_time=3",      "motion.torque=-1.5",        "initial.tip_deflection=-0.01",
+        "solver.rtol=1e-4",          "solver.atol=1e-10",         "solver.max_steps=1000000000",
+        "output.duration=40",        "output.step=0.5",           "ppf.enabled=yes",
+        "ppf.gain=0",                "ppf.damping=0",             "ppf.frequency=5",
+        "ppf.patch_length=0.2",      "mef.enabled=on",            "mef.g1=-15",
+        "mef.g2=15",                 "mef.g3=10",                 "control.sample_time=0.001",
+        "control.delay=0.0005",      "beam.damping_mass=0.1",     "beam.damping_stiffness=1e-4",
+    };
+    for (size_t i = 0; i < sizeof sets / sizeof sets[0]; i++)
+        expect_set_ok(m, sets[i]);
+    rb_sim_options o = sim_of(m);
+    assert_int_equal(o.model, RB_MODEL_SIMPLIFIED);
+    assert_int_equal(o.profile, RB_MOTION_SPINUP);
+    assert_true(o.speed == -2.5 && o.spinup_time == 3.0 && o.torque == -1.5);
+    assert_true(o.tip_deflection == -0.01);
+    assert_true(o.rtol == 1e-4 && o.atol == 1e-10 && o.max_steps == 1000000000L);
+    assert_true(o.duration == 40.0 && o.step == 0.5);
+    const rb_control_options *c = &o.control;
+    assert_int_equal(c->ppf_enabled, 1);
+    assert_true(c->ppf_gain == 0 && c->ppf_damping == 0 && c->ppf_frequency == 5.0);
+    assert_true(c->ppf_patch_length == 0.2);
+    assert_int_equal(c->mef_enabled, 1);
+    assert_true(c->mef_g1 == -15 && c->mef_g2 == 15 && c->mef_g3 == 10);
+    assert_true(c->sample_time == 0.001 && c->delay == 0.0005);
+    assert_true(c->damping_mass == 0.1 && c->damping_stiffness == 1e-4);
+    /* the physical parameters are not touched by any of it */
+    rb_params p = params_of(m), d;
+    rb_params_default(&d);
+    assert_params_equal(&p, &d);
+    /* later assignments win; the other choices */
+    expect_set_ok(m, "model.type=linear");
+    expect_set_ok(m, "motion.profile = torque ");
+    expect_set_ok(m, "ppf.enabled=off");
+    expect_set_ok(m, "mef.enabled=0");
+    o = sim_of(m);
+    assert_int_equal(o.model, RB_MODEL_LINEAR);
+    assert_int_equal(o.profile, RB_MOTION_TORQUE);
+    assert_int_equal(o.control.ppf_enabled, 0);
+    assert_int_equal(o.control.mef_enabled, 0);
+    expect_set_ok(m, "model.type=full");
+    expect_set_ok(m, "motion.profile=constant");
+    o = sim_of(m);
+    assert_int_equal(o.model, RB_MODEL_FULL);
+    assert_int_equal(o.profile, RB_MOTION_CONSTANT);
+    rb_model_destroy(m);
+
+    /* the same from a file, with comments */
+    const char text[] = "[model]\ntype = simplified ; transverse only\n[motion]\nspeed = 4.5\n"
+                        "[ppf]\nenabled = true;no blank before the comment\n[mef]\nenabled = no\n"
+                        "g3 = 10\n[solver]\nmax_steps = 1000\n";
+    char path[64];
+    write_temp(path, sizeof path, text, sizeof text - 1);
+    m = new_model();
+    rb_error err;
+    rb_status s = rb_model_read_ini(m, path, &err);
+    if (s != RB_OK)
+        print_error("%s\n", err.message);
+    assert_int_equal(s, RB_OK);
+    o = sim_of(m);
+    assert_int_equal(o.model, RB_MODEL_SIMPLIFIED);
+    assert_true(o.speed == 4.5);
+    assert_int_equal(o.control.ppf_enabled, 1);
+    assert_int_equal(o.control.mef_enabled, 0);
+    assert_true(o.control.mef_g3 == 10);
+    assert_true(o.max_steps == 1000);
+    rb_model_destroy(m);
+    unlink(path);
+}
+
+static void test_sim_keys_errors(void **state)
+{
+    (void)state;
+    /* --set: status, key, value, problem and the accepted range with its unit */
+    expect_set_error("motion.speed=inf", RB_ERR_RANGE, "motion.speed = inf: not a finite number",
+                     "accepted: finite (rad/s)");
+    expect_set_error("motion.speed=fast", RB_ERR_INVALID, "motion.speed = fast: not a number",
+                     "accepted: finite (rad/s)");
+    expect_set_error("motion.spinup_time=0", RB_ERR_RANGE, "motion.spinup_time = 0: out of range",
+                     "accepted: > 0 (s)");
+    expect_set_error("motion.torque=nan", RB_ERR_RANGE, "motion.torque = nan: not a finite number",
+                     "accepted: finite (N m)");
+    expect_set_error("initial.tip_deflection=1e999", RB_ERR_RANGE,
+                     "initial.tip_deflection = 1e999: out of range (not representable as a double)",
+                     "accepted: finite (m)");
+    expect_set_error("solver.rtol=1", RB_ERR_RANGE, "solver.rtol = 1: out of range",
+                     "accepted: > 0 and < 1");
+    expect_set_error("solver.rtol=0", RB_ERR_RANGE, "solver.rtol = 0: out of range",
+                     "accepted: > 0 and < 1");
+    expect_set_error("solver.atol=0", RB_ERR_RANGE, "solver.atol = 0: out of range",
+                     "accepted: > 0");
+    expect_set_error("solver.max_steps=0", RB_ERR_RANGE, "solver.max_steps = 0: out of range",
+                     "accepted: integer 1 .. 1000000000");
+    expect_set_error("solver.max_steps=1000000001", RB_ERR_RANGE, "out of range",
+                     "integer 1 .. 1000000000");
+    expect_set_error("solver.max_steps=1e6", RB_ERR_INVALID,
+                     "solver.max_steps = 1e6: not an integer", "integer 1 .. 1000000000");
+    expect_set_error("output.duration=0", RB_ERR_RANGE, "output.duration = 0: out of range",
+                     "accepted: > 0 (s)");
+    expect_set_error("output.step=-0.01", RB_ERR_RANGE, "output.step = -0.01: out of range",
+                     "accepted: > 0 (s)");
+    expect_set_error("ppf.gain=-0.1", RB_ERR_RANGE, "ppf.gain = -0.1: out of range",
+                     "accepted: >= 0");
+    expect_set_error("ppf.damping=-1", RB_ERR_RANGE, "ppf.damping = -1", "accepted: >= 0");
+    expect_set_error("ppf.frequency=0", RB_ERR_RANGE, "ppf.frequency = 0: out of range",
+                     "accepted: > 0 (rad/s)");
+    expect_set_error("ppf.patch_length=0", RB_ERR_RANGE, "ppf.patch_length = 0: out of range",
+                     "accepted: > 0 (m)");
+    expect_set_error("mef.g1=inf", RB_ERR_RANGE, "mef.g1 = inf: not a finite number",
+                     "accepted: finite (N m/rad)");
+    expect_set_error("mef.g2=-inf", RB_ERR_RANGE, "mef.g2 = -inf", "accepted: finite (N m s/rad)");
+    expect_set_error("mef.g3=nan", RB_ERR_RANGE, "mef.g3 = nan", "accepted: finite");
+    expect_set_error("mef.g3=1..2", RB_ERR_INVALID, "mef.g3 = 1..2: not a number", NULL);
+    expect_set_error("control.sample_time=-1", RB_ERR_RANGE, "control.sample_time = -1",
+                     "accepted: >= 0 (s)");
+    expect_set_error("control.delay=-1e-3", RB_ERR_RANGE, "control.delay = -1e-3",
+                     "accepted: >= 0 (s)");
+    expect_set_error("beam.damping_mass=-1", RB_ERR_RANGE, "beam.damping_mass = -1",
+                     "accepted: >= 0 (1/s)");
+    expect_set_error("beam.damping_stiffness=-1", RB_ERR_RANGE, "beam.damping_stiffness = -1",
+                     "accepted: >= 0 (s)");
+    expect_set_error("output.step=", RB_ERR_INVALID, "output.step: missing value", "> 0 (s)");
+    /* names in the new sections */
+    expect_set_error("motion.sped=2", RB_ERR_UNKNOWN_KEY, "unknown key motion.sped",
+                     "(did you mean motion.speed?)");
+    expect_set_error("moton.speed=2", RB_ERR_UNKNOWN_KEY, "unknown section [moton]",
+                     "did you mean motion.speed?");
+    expect_set_error("ppf.colour=2", RB_ERR_UNKNOWN_KEY, "unknown key ppf.colour",
+                     "keys of [ppf]: enabled, gain, damping, frequency, patch_length");
+    /* files: file and line first */
+    TEXT_ERROR("[solver]\nrtol = 2\n", 2, RB_ERR_RANGE,
+               "solver.rtol = 2: out of range, accepted: > 0 and < 1", NULL);
+    TEXT_ERROR("[output]\nduration = 5\nstep = 0\n", 3, RB_ERR_RANGE,
+               "output.step = 0: out of range, accepted: > 0 (s)", NULL);
+    TEXT_ERROR("[control]\ndelay = -1 ; s\n", 2, RB_ERR_RANGE,
+               "control.delay = -1: out of range, accepted: >= 0 (s)", NULL);
+    TEXT_ERROR("[mef]\ng1 = 1e400\n", 2, RB_ERR_RANGE, "mef.g1 = 1e400: out of range", NULL);
+    TEXT_ERROR("[model]\ntype = full\ntype = linear\n", 3, RB_ERR_INVALID,
+               "duplicate key model.type", "already set at line 2");
+    TEXT_ERROR("[solvr]\n", 1, RB_ERR_UNKNOWN_KEY, "unknown section [solvr]",
+               "(did you mean [solver]?)");
+}
+
+static void test_choices_and_booleans(void **state)
+{
+    (void)state;
+    rb_model *m = new_model();
+    rb_error err;
+    assert_int_equal(rb_model_set(m, "model.type=fulll", &err), RB_ERR_INVALID);
+    assert_string_equal(err.message,
+                        "--set 'model.type=fulll': model.type = fulll: unknown value (did you mean "
+                        "full?), accepted: full, simplified, linear");
+    assert_int_equal(rb_model_set(m, "ppf.enabled=maybe", &err), RB_ERR_INVALID);
+    assert_string_equal(err.message, "--set 'ppf.enabled=maybe': ppf.enabled = maybe: not a "
+                                     "boolean, accepted: true, false, yes, no, on, off, 1, 0");
+    rb_model_destroy(m);
+
+    expect_set_error("model.type=Full", RB_ERR_INVALID, "model.type = Full: unknown value",
+                     "(did you mean full?)");
+    expect_set_error("model.type=simplifed", RB_ERR_INVALID, "(did you mean simplified?)",
+                     "accepted: full, simplified, linear");
+    expect_set_error("model.type=1", RB_ERR_INVALID,
+                     "model.type = 1: unknown value, accepted: full, simplified, linear", NULL);
+    expect_set_error("model.type=full linear", RB_ERR_INVALID, "= full linear: unknown value",
+                     NULL);
+    expect_set_error("model.type=", RB_ERR_INVALID,
+                     "model.type: missing value, accepted: full, simplified, linear", NULL);
+    expect_set_error("motion.profile=spin-up", RB_ERR_INVALID,
+                     "motion.profile = spin-up: unknown value (did you mean spinup?)",
+                     "accepted: constant, spinup, torque");
+    expect_set_error("motion.profile=ramp", RB_ERR_INVALID,
+                     "motion.profile = ramp: unknown value, accepted: constant, spinup, torque",
+                     NULL);
+    expect_set_error("ppf.enabled=True", RB_ERR_INVALID,
+                     "ppf.enabled = True: not a boolean (did you mean true?)",
+                     "accepted: true, false, yes, no, on, off, 1, 0");
+    expect_set_error("mef.enabled=of", RB_ERR_INVALID, "(did you mean off?)", NULL);
+    expect_set_error("mef.enabled=2", RB_ERR_INVALID,
+                     "mef.enabled = 2: not a boolean, accepted: true", NULL);
+    expect_set_error("mef.enabled=", RB_ERR_INVALID, "mef.enabled: missing value", NULL);
+    m = new_model();
+    assert_int_equal(rb_model_set(m, "mef.enabled=2", &err), RB_ERR_INVALID);
+    assert_null(strstr(err.message, "did you mean"));
+    const char *words[] = {"true", "false", "yes", "no", "on", "off", "1", "0"};
+    for (int i = 0; i < 8; i++) {
+        char a[64];
+        snprintf(a, sizeof a, "mef.enabled = %s ", words[i]);
+        expect_set_ok(m, a);
+        assert_int_equal(sim_of(m).control.mef_enabled, i % 2 == 0);
+        snprintf(a, sizeof a, "ppf.enabled=%s", words[i]);
+        expect_set_ok(m, a);
+        assert_int_equal(sim_of(m).control.ppf_enabled, i % 2 == 0);
+    }
+    rb_model_destroy(m);
+
+    expect_file_error(DATA("bad_choice.ini"), 4, RB_ERR_INVALID,
+                      "bad_choice.ini:4: model.type = fulll: unknown value (did you mean full?), "
+                      "accepted: full, simplified, linear",
+                      NULL);
+    expect_file_error(DATA("bad_boolean.ini"), 5, RB_ERR_INVALID,
+                      "bad_boolean.ini:5: ppf.enabled = maybe: not a boolean, accepted: true, "
+                      "false, yes, no, on, off, 1, 0",
+                      NULL);
+    TEXT_ERROR("[motion]\nprofile = torque # free hub\n", 2, RB_ERR_INVALID,
+               "motion.profile = torque # free hub: unknown value", NULL);
+}
+
+/* ---- torque tables --------------------------------------------------------------------- */
+
+static void assert_ramp_table(const rb_sim_options *o)
+{
+    static const double t[] = {0, 1, 5, 5.5}, v[] = {0, 2, 2, 0};
+    assert_int_equal(o->torque_n, 4);
+    assert_non_null(o->torque_t);
+    assert_non_null(o->torque_v);
+    for (int i = 0; i < 4; i++) {
+        assert_true(o->torque_t[i] == t[i]);
+        assert_true(o->torque_v[i] == v[i]);
+    }
+}
+
+static void test_torque_file(void **state)
+{
+    (void)state;
+    rb_model *m = new_model();
+    rb_error err;
+    rb_status s = rb_model_read_ini(m, DATA("torque_ramp.ini"), &err);
+    if (s != RB_OK)
+        print_error("%s\n", err.message);
+    assert_int_equal(s, RB_OK);
+    rb_sim_options o = sim_of(m);
+    assert_int_equal(o.profile, RB_MOTION_TORQUE);
+    assert_ramp_table(&o);
+    assert_true(o.torque == 7.0); /* kept, but the table takes precedence (in the library) */
+    /* the pointers stay the same while the model lives and the key is not set again */
+    rb_sim_options again = sim_of(m);
+    assert_true(again.torque_t == o.torque_t && again.torque_v == o.torque_v);
+
+    /* failed reads and sets keep the table */
+    assert_int_equal(rb_model_read_ini(m, DATA("bad_torque_decreasing.ini"), &err),
+                     RB_ERR_INVALID);
+    again = sim_of(m);
+    assert_true(again.torque_t == o.torque_t);
+    assert_ramp_table(&again);
+    assert_int_equal(rb_model_set(m, "motion.torque_file=" DATA("torque_short.csv"), &err),
+                     RB_ERR_INVALID);
+    again = sim_of(m);
+    assert_true(again.torque_t == o.torque_t);
+    /* a file that sets a good table and then fails: nothing of it stays (and nothing leaks) */
+    char text[512], path[64];
+    int n = snprintf(text, sizeof text, "[motion]\ntorque_file = %s\nspeed = x\n",
+                     DATA("torque_ramp.csv"));
+    write_temp(path, sizeof path, text, (size_t)n);
+    assert_int_equal(rb_model_read_ini(m, path, &err), RB_ERR_INVALID);
+    assert_contains(err.message, "motion.speed = x: not a number");
+    again = sim_of(m);
+    assert_true(again.torque_t == o.torque_t);
+    unlink(path);
+    /* an empty value removes the table: the constant torque applies again */
+    expect_set_ok(m, "motion.torque_file=");
+    again = sim_of(m);
+    assert_null(again.torque_t);
+    assert_null(again.torque_v);
+    assert_int_equal(again.torque_n, 0);
+    assert_true(again.torque == 7.0);
+    /* set again, by --set with an absolute path, and once more from the file */
+    expect_set_ok(m, "motion.torque_file = " DATA("torque_ramp.csv") " ");
+    again = sim_of(m);
+    assert_ramp_table(&again);
+    assert_int_equal(rb_model_read_ini(m, DATA("torque_ramp.ini"), &err), RB_OK);
+    again = sim_of(m);
+    assert_ramp_table(&again);
+    rb_model_destroy(m);
+
+    /* an absolute path in a model file stays as it is */
+    n = snprintf(text, sizeof text, "[motion]\ntorque_file = %s ; comment\n",
+                 DATA("torque_ramp.csv"));
+    write_temp(path, sizeof path, text, (size_t)n);
+    m = new_model();
+    s = rb_model_read_ini(m, path, &err);
+    if (s != RB_OK)
+        print_error("%s\n", err.message);
+    assert_int_equal(s, RB_OK);
+    again = sim_of(m);
+    assert_ramp_table(&again);
+    rb_model_destroy(m);
+    unlink(path);
+}
+
+static void test_torque_file_errors(void **state)
+{
+    (void)state;
+    expect_file_error(DATA("bad_torque_decreasing.ini"), 4, RB_ERR_INVALID,
+                      "bad_torque_decreasing.ini:4: motion.torque_file = 'torque_decreasing.csv': "
+                      DATA("torque_decreasing.csv") ":5: times must be strictly increasing "
+                      "(4 after 4.5)",
+                      NULL);
+    expect_file_error(DATA("bad_torque_missing.ini"), 3, RB_ERR_IO,
+                      "bad_torque_missing.ini:3: motion.torque_file = 'no_such_table.csv': cannot "
+                      "open torque table '" DATA("no_such_table.csv") "': No such file or "
+                      "directory",
+                      NULL);
+    expect_set_error("motion.torque_file=" DATA("torque_short.csv"), RB_ERR_INVALID,
+                     "motion.torque_file = '" DATA("torque_short.csv") "': " DATA(
+                         "torque_short.csv") ":2: at least 2 rows needed, got 1",
+                     NULL);
+    expect_set_error("motion.torque_file=" DATA("torque_text.csv"), RB_ERR_INVALID,
+                     "motion.torque_file = '" DATA("torque_text.csv") "': " DATA(
+                         "torque_text.csv") ":3: torque 'abc': not a number",
+                     NULL);
+    expect_set_error("motion.torque_file=" ROTBEAM_TEST_DATA, RB_ERR_IO,
+                     "error reading torque table '" ROTBEAM_TEST_DATA "': Is a directory", NULL);
+    expect_set_error("motion.torque_file=" DATA("no_such_table.csv"), RB_ERR_IO,
+                     "cannot open torque table '" DATA("no_such_table.csv") "'", NULL);
+
+    /* every problem names the table file and its line */
+    struct {
+        const char *text;
+        rb_status status;
+        int line; /* 0: no line */
+        const char *part;
+    } cases[] = {
+        {"0,0\n1,nan\n", RB_ERR_RANGE, 2, "torque 'nan': not a finite number"},
+        {"0,0\ninf,1\n", RB_ERR_RANGE, 2, "time 'inf': not a finite number"},
+        {"0,0\n1e999,1\n", RB_ERR_RANGE, 2, "time '1e999': out of range (not representable"},
+        {"0,0\n1,2,3\n", RB_ERR_PARSE, 2, "expected 2 columns time,torque, got 3"},
+        {"0,0\n1\n", RB_ERR_PARSE, 2, "expected 2 columns time,torque, got 1"},
+        {"0,0\n1,\n", RB_ERR_INVALID, 2, "torque: missing value"},
+        {"0,0\n,1\n", RB_ERR_INVALID, 2, "time: missing value"},
+        {",\n0,0\n1,1\n", RB_ERR_INVALID, 1, "time: missing value"}, /* no header */
+        {"0,0\n1 2,1\n", RB_ERR_INVALID, 2, "time '1 2': not a number"},
+        {"0,0\n1;2\n", RB_ERR_PARSE, 2, "expected 2 columns time,torque, got 1"},
+        {"time,torque\n0,0\ntime,torque\n1,1\n", RB_ERR_INVALID, 3,
+         "time 'time': not a number (a header line is allowed only once, before the first row)"},
+        {"t,tau\nsecond,header\n0,0\n1,1\n", RB_ERR_INVALID, 2, "time 'second': not a number"},
+        {"0,0\n1,1\n1,2\n", RB_ERR_INVALID, 3, "times must be strictly increasing (1 after 1)"},
+        {"0,0\n1.5,1\n1.25,2\n", RB_ERR_INVALID, 3,
+         "times must be strictly increasing (1.25 after 1.5)"},
+        {"# only a comment\n\n", RB_ERR_INVALID, 2, "at least 2 rows needed, got 0"},
+        {"time,torque\n", RB_ERR_INVALID, 1, "at least 2 rows needed, got 0"},
+        {"", RB_ERR_INVALID, 0, "at least 2 rows needed, got 0 (empty file)"},
+        {"0,0\n1,\0\n", RB_ERR_PARSE, 2, "NUL byte in line"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char path[64], a[128], where[256];
+        size_t len = strlen(cases[i].text);
+        if (cases[i].status == RB_ERR_PARSE && strstr(cases[i].part, "NUL"))
+            len = 8; /* "0,0\n1,\0\n" */
+        write_temp(path, sizeof path, cases[i].text, len);
+        snprintf(a, sizeof a, "motion.torque_file=%s", path);
+        if (cases[i].line > 0)
+            snprintf(where, sizeof where, "motion.torque_file = '%s': %s:%d: ", path, path,
+                     cases[i].line);
+        else
+            snprintf(where, sizeof where, "motion.torque_file = '%s': %s: ", path, path);
+        expect_set_error(a, cases[i].status, where, cases[i].part);
+        unlink(path);
+    }
+
+    /* accepted layouts: CRLF, a BOM, blanks, comments anywhere, no final newline, a header */
+    const char good[] = "\xEF\xBB\xBFtime [s] , torque [N m]\r\n# ramp\r\n 0 , 0 \r\n\r\n"
+                        "\t1.0,2.0\r\n  # plateau\r\n5,2\r\n5.5 , 0";
+    char path[64], a[128];
+    write_temp(path, sizeof path, good, sizeof good - 1);
+    rb_model *m = new_model();
+    snprintf(a, sizeof a, "motion.torque_file=%s", path);
+    expect_set_ok(m, a);
+    rb_sim_options o = sim_of(m);
+    assert_ramp_table(&o);
+    rb_model_destroy(m);
+    unlink(path);
+    /* negative times and torques are fine, and so is a table without header */
+    write_temp(path, sizeof path, "-1,-3\n0,1e3\n", 12);
+    m = new_model();
+    snprintf(a, sizeof a, "motion.torque_file=%s", path);
+    expect_set_ok(m, a);
+    o = sim_of(m);
+    assert_int_equal(o.torque_n, 2);
+    assert_true(o.torque_t[0] == -1 && o.torque_v[0] == -3 && o.torque_v[1] == 1e3);
+    rb_model_destroy(m);
+    unlink(path);
+}
+
+/* Relative table paths: from the model file's directory, for --set from the current one. */
+static void test_torque_file_relative(void **state)
+{
+    (void)state;
+    char cwd[4096];
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    assert_int_equal(chdir(ROTBEAM_TEST_DATA "/.."), 0); /* tests/ */
+    rb_model *m = new_model();
+    rb_error err;
+    rb_status s = rb_model_read_ini(m, "data/torque_ramp.ini", &err);
+    if (s != RB_OK)
+        print_error("%s\n", err.message);
+    assert_int_equal(s, RB_OK);
+    rb_sim_options o = sim_of(m);
+    assert_ramp_table(&o);
+    /* the errors name the path as resolved */
+    assert_int_equal(rb_model_read_ini(m, "data/bad_torque_decreasing.ini", &err),
+                     RB_ERR_INVALID);
+    assert_string_equal(err.message,
+                        "data/bad_torque_decreasing.ini:4: motion.torque_file = "
+                        "'torque_decreasing.csv': data/torque_decreasing.csv:5: times must be "
+                        "strictly increasing (4 after 4.5)");
+    /* --set: from the current directory */
+    assert_int_equal(rb_model_set(m, "motion.torque_file=torque_ramp.csv", &err), RB_ERR_IO);
+    assert_string_equal(err.message, "--set 'motion.torque_file=torque_ramp.csv': "
+                                     "motion.torque_file = 'torque_ramp.csv': cannot open torque "
+                                     "table 'torque_ramp.csv': No such file or directory");
+    expect_set_ok(m, "motion.torque_file=data/torque_ramp.csv");
+    o = sim_of(m);
+    assert_ramp_table(&o);
+    assert_int_equal(rb_model_set_key(m, "motion", "torque_file", "torque_ramp.csv", "x.ini", 3,
+                                      &err),
+                     RB_ERR_IO);
+    assert_contains(err.message, "x.ini:3: motion.torque_file = 'torque_ramp.csv': cannot open");
+    rb_model_destroy(m);
+    assert_int_equal(chdir(ROTBEAM_TEST_DATA), 0);
+    m = new_model();
+    expect_set_ok(m, "motion.torque_file=torque_ramp.csv");
+    o = sim_of(m);
+    assert_ramp_table(&o);
+    s = rb_model_read_ini(m, "torque_ramp.ini", &err); /* a file name without a directory */
+    if (s != RB_OK)
+        print_error("%s\n", err.message);
+    assert_int_equal(s, RB_OK);
+    rb_model_destroy(m);
+    assert_int_equal(chdir(cwd), 0);
+}
+
+/* ---- resolution of the simulation options ------------------------------------------------- */
+
+static void expect_sim_error(rb_model *m, rb_status status, const char *message)
+{
+    rb_sim_options o;
+    rb_error err = {RB_OK, ""};
+    rb_status s = rb_model_sim_options(m, &o, &err);
+    if (s != status)
+        print_error("got %s (%s)\n", rb_status_name(s), err.message);
+    assert_int_equal(s, status);
+    assert_int_equal(err.status, status);
+    if (strcmp(err.message, message) != 0) {
+        print_error("message \"%s\"\n   wanted \"%s\"\n", err.message, message);
+        fail();
+    }
+}
+
+static void test_patch_length(void **state)
+{
+    (void)state;
+    rb_model *m = new_model();
+    assert_true(sim_of(m).control.ppf_patch_length == 0.1 * 1.10);
+    expect_set_ok(m, "beam.length=2");
+    assert_true(sim_of(m).control.ppf_patch_length == 0.1 * 2.0); /* follows beam.length */
+    expect_set_ok(m, "ppf.enabled=true");
+    assert_true(sim_of(m).control.ppf_patch_length == 0.2);
+    expect_set_ok(m, "ppf.patch_length=0.3");
+    assert_true(sim_of(m).control.ppf_patch_length == 0.3);
+    expect_set_ok(m, "beam.length=0.25");
+    expect_sim_error(m, RB_ERR_RANGE,
+                     "ppf.patch_length = 0.3 m (set at --set 'ppf.patch_length=0.3'): out of "
+                     "range, accepted: > 0 and < beam.length = 0.25 m (set at --set "
+                     "'beam.length=0.25')");
+    expect_set_ok(m, "ppf.patch_length=0.25"); /* equal is refused too */
+    expect_sim_error(m, RB_ERR_RANGE,
+                     "ppf.patch_length = 0.25 m (set at --set 'ppf.patch_length=0.25'): out of "
+                     "range, accepted: > 0 and < beam.length = 0.25 m (set at --set "
+                     "'beam.length=0.25')");
+    expect_set_ok(m, "ppf.enabled=false"); /* checked whether PPF is on or not */
+    expect_sim_error(m, RB_ERR_RANGE,
+                     "ppf.patch_length = 0.25 m (set at --set 'ppf.patch_length=0.25'): out of "
+                     "range, accepted: > 0 and < beam.length = 0.25 m (set at --set "
+                     "'beam.length=0.25')");
+    expect_set_ok(m, "ppf.patch_length=0.24999999999999997");
+    assert_true(sim_of(m).control.ppf_patch_length == 0.24999999999999997);
+    rb_model_destroy(m);
+
+    m = new_model();
+    expect_set_ok(m, "ppf.patch_length=1.2");
+    expect_sim_error(m, RB_ERR_RANGE,
+                     "ppf.patch_length = 1.2 m (set at --set 'ppf.patch_length=1.2'): out of "
+                     "range, accepted: > 0 and < beam.length = 1.1 m (default)");
+    rb_model_destroy(m);
+
+    /* from a file: both keys named with file and line */
+    const char text[] = "[beam]\nlength = 0.5\n[ppf]\npatch_length = 0.5\n";
+    char path[64], want[512];
+    write_temp(path, sizeof path, text, sizeof text - 1);
+    m = new_model();
+    rb_error err;
+    assert_int_equal(rb_model_read_ini(m, path, &err), RB_OK);
+    snprintf(want, sizeof want,
+             "ppf.patch_length = 0.5 m (set at %s:4): out of range, accepted: > 0 and < "
+             "beam.length = 0.5 m (set at %s:2)",
+             path, path);
+    expect_sim_error(m, RB_ERR_RANGE, want);
+    expect_set_ok(m, "beam.length=5");
+    assert_true(sim_of(m).control.ppf_patch_length == 0.5);
+    rb_model_destroy(m);
+    unlink(path);
+}
+
+static void test_step_and_duration(void **state)
+{
+    (void)state;
+    rb_model *m = new_model();
+    expect_set_ok(m, "output.step=20");
+    expect_sim_error(m, RB_ERR_RANGE,
+                     "output.step = 20 s (set at --set 'output.step=20'): out of range, "
+                     "accepted: <= output.duration = 10 s (default)");
+    expect_set_ok(m, "output.step=10"); /* one interval: fine */
+    assert_true(sim_of(m).step == 10.0);
+    expect_set_ok(m, "output.duration=0.1");
+    expect_set_ok(m, "output.step=0.10000000000000002"); /* just over */
+    expect_sim_error(m, RB_ERR_RANGE,
+                     "output.step = 0.10000000000000002 s (set at --set "
+                     "'output.step=0.10000000000000002'): out of range, accepted: <= "
+                     "output.duration = 0.1 s (set at --set 'output.duration=0.1')");
+    expect_set_ok(m, "output.step=0.1");
+    assert_true(sim_of(m).step == 0.1);
+    /* what only the library checks still comes through (without origin) */
+    expect_set_ok(m, "output.step=1e-12");
+    rb_sim_options o;
+    rb_error err;
+    assert_int_equal(rb_model_sim_options(m, &o, &err), RB_ERR_RANGE);
+    assert_contains(err.message, "output.step");
+    rb_model_destroy(m);
+
+    const char text[] = "[output]\n; shorter than one step\nduration = 0.5\nstep = 1\n";
+    char path[64], want[512];
+    write_temp(path, sizeof path, text, sizeof text - 1);
+    m = new_model();
+    assert_int_equal(rb_model_read_ini(m, path, &err), RB_OK);
+    snprintf(want, sizeof want,
+             "output.step = 1 s (set at %s:4): out of range, accepted: <= output.duration = 0.5 s "
+             "(set at %s:3)",
+             path, path);
+    expect_sim_error(m, RB_ERR_RANGE, want);
+    /* a failed cross-check leaves out alone */
+    rb_sim_options_default(&o);
+    o.speed = 123.0;
+    assert_int_equal(rb_model_sim_options(m, &o, &err), RB_ERR_RANGE);
+    assert_true(o.speed == 123.0);
+    rb_model_destroy(m);
+    unlink(path);
+}
+
+static void test_delay_needs_sampling(void **state)
+{
+    (void)state;
+    rb_model *m = new_model();
+    expect_set_ok(m, "control.delay=0.01");
+    expect_sim_error(m, RB_ERR_INVALID,
+                     "control.delay = 0.01 s (set at --set 'control.delay=0.01'): a delay needs a "
+                     "digital controller, accepted: 0 while control.sample_time = 0 s (default)");
+    expect_set_ok(m, "control.sample_time=0.005");
+    rb_sim_options o = sim_of(m);
+    assert_true(o.control.delay == 0.01 && o.control.sample_time == 0.005);
+    rb_model_destroy(m);
+}
+
 /* The reference in docs/ lists every key, and the examples/ copies read like the test data. */
 static void test_docs_and_examples(void **state)
 {
@@ -810,16 +1663,52 @@ static void test_docs_and_examples(void **state)
         assert_contains(doc, row);
     }
     const char *examples[] = {ROTBEAM_TEST_DATA "/../../examples/table1.ini",
-                              ROTBEAM_TEST_DATA "/../../examples/kane.ini"};
-    for (int i = 0; i < 2; i++) {
+                              ROTBEAM_TEST_DATA "/../../examples/kane.ini",
+                              ROTBEAM_TEST_DATA "/../../examples/paper_case2_4.5.ini",
+                              ROTBEAM_TEST_DATA "/../../examples/kane_spinup.ini"};
+    for (int i = 0; i < 4; i++) {
         rb_model *m = new_model();
         rb_error err;
         rb_status s = rb_model_read_ini(m, examples[i], &err);
         if (s != RB_OK)
             print_error("%s\n", err.message);
         assert_int_equal(s, RB_OK);
+        (void)params_of(m);
+        (void)sim_of(m);
         rb_model_destroy(m);
     }
+    /* the paper's case 2 at 4.5 rad/s (Fig. 6) */
+    rb_model *m = new_model();
+    rb_error err;
+    assert_int_equal(rb_model_read_ini(m, examples[2], &err), RB_OK);
+    rb_sim_options o = sim_of(m);
+    assert_int_equal(o.model, RB_MODEL_SIMPLIFIED);
+    assert_int_equal(o.profile, RB_MOTION_CONSTANT);
+    assert_true(o.speed == 4.5 && o.tip_deflection == 0.01 && o.duration == 40.0);
+    assert_true(o.control.ppf_enabled && o.control.mef_enabled);
+    assert_true(o.control.ppf_gain == 1.0 && o.control.ppf_damping == 0.02);
+    assert_true(o.control.ppf_frequency == 4.30);
+    assert_true(o.control.ppf_patch_length == 0.1 * 1.10);
+    assert_true(o.control.mef_g1 == 15 && o.control.mef_g2 == 15 && o.control.mef_g3 == 10);
+    rb_params p = params_of(m), d;
+    rb_params_default(&d);
+    assert_params_equal(&p, &d);
+    rb_model_destroy(m);
+    /* the Kane spin-up */
+    m = new_model();
+    assert_int_equal(rb_model_read_ini(m, examples[3], &err), RB_OK);
+    o = sim_of(m);
+    assert_int_equal(o.model, RB_MODEL_FULL);
+    assert_int_equal(o.profile, RB_MOTION_SPINUP);
+    assert_true(o.speed == 6.0 && o.spinup_time == 15.0 && o.duration == 20.0);
+    assert_false(o.control.ppf_enabled || o.control.mef_enabled);
+    rb_model *kane = new_model();
+    assert_int_equal(rb_model_read_ini(kane, examples[1], &err), RB_OK);
+    p = params_of(m);
+    d = params_of(kane);
+    assert_params_equal(&p, &d);
+    rb_model_destroy(kane);
+    rb_model_destroy(m);
 }
 
 int main(void)
@@ -840,6 +1729,16 @@ int main(void)
         cmocka_unit_test(test_width_height),
         cmocka_unit_test(test_width_height_underflow),
         cmocka_unit_test(test_conflicts),
+        cmocka_unit_test(test_sim_defaults),
+        cmocka_unit_test(test_sim_keys_set),
+        cmocka_unit_test(test_sim_keys_errors),
+        cmocka_unit_test(test_choices_and_booleans),
+        cmocka_unit_test(test_torque_file),
+        cmocka_unit_test(test_torque_file_errors),
+        cmocka_unit_test(test_torque_file_relative),
+        cmocka_unit_test(test_patch_length),
+        cmocka_unit_test(test_step_and_duration),
+        cmocka_unit_test(test_delay_needs_sampling),
         cmocka_unit_test(test_file_errors),
         cmocka_unit_test(test_file_missing),
         cmocka_unit_test(test_file_syntax_details),

@@ -1,4 +1,5 @@
 /* The model key table (expanded from RB_KEY_LIST in keys.h) and the queries on it. */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -62,10 +63,17 @@ void rb_key_accepted(const rb_key_def *k, char *buf, size_t size)
 
 /* ---- values ---------------------------------------------------------------------------- */
 
+static bool stored_as_int(rb_key_type t)
+{
+    return t == RB_KEY_INT || t == RB_KEY_BOOL || t == RB_KEY_CHOICE;
+}
+
 double rb_key_value(const rb_key_def *k, const rb_model_values *values)
 {
     const char *p = (const char *)values + k->offset;
-    if (k->type == RB_KEY_INT)
+    if (k->type == RB_KEY_PATH)
+        return NAN;
+    if (stored_as_int(k->type))
         return (double)*(const int *)p;
     return *(const double *)p;
 }
@@ -73,7 +81,9 @@ double rb_key_value(const rb_key_def *k, const rb_model_values *values)
 void rb_key_store(const rb_key_def *k, rb_model_values *values, double v)
 {
     char *p = (char *)values + k->offset;
-    if (k->type == RB_KEY_INT)
+    if (k->type == RB_KEY_PATH)
+        return;
+    if (stored_as_int(k->type))
         *(int *)p = (int)v;
     else
         *(double *)p = v;
@@ -82,8 +92,58 @@ void rb_key_store(const rb_key_def *k, rb_model_values *values, double v)
 void rb_key_defaults(rb_model_values *values)
 {
     memset(values, 0, sizeof *values);
+    values->torque_table = NULL;
     for (int i = 0; i < RB_KEY_COUNT; i++)
         rb_key_store(&rb_keys[i], values, rb_keys[i].default_value);
+}
+
+const char *rb_key_type_name(rb_key_type type)
+{
+    switch (type) {
+    case RB_KEY_DOUBLE:
+        return "real";
+    case RB_KEY_INT:
+        return "integer";
+    case RB_KEY_BOOL:
+        return "boolean";
+    case RB_KEY_CHOICE:
+        return "choice";
+    case RB_KEY_PATH:
+        return "path";
+    }
+    return "unknown";
+}
+
+/* ---- words of booleans and choices --------------------------------------------------------- */
+
+int rb_key_word_index(const rb_key_def *k, const char *w, size_t n)
+{
+    if (k->type != RB_KEY_BOOL && k->type != RB_KEY_CHOICE)
+        return -1;
+    for (int i = 0; i < RB_KEY_WORDS_MAX && k->range.word[i]; i++) {
+        const char *word = k->range.word[i];
+        if (strlen(word) == n && strncmp(word, w, n) == 0)
+            return i;
+    }
+    return -1;
+}
+
+double rb_key_word_value(const rb_key_def *k, int i)
+{
+    if (k->type == RB_KEY_BOOL)
+        return i % 2 == 0 ? 1.0 : 0.0; /* true, false, yes, no, on, off, 1, 0 */
+    return (double)i;
+}
+
+const char *rb_key_word_of(const rb_key_def *k, double v)
+{
+    if (k->type != RB_KEY_BOOL && k->type != RB_KEY_CHOICE)
+        return NULL;
+    for (int i = 0; i < RB_KEY_WORDS_MAX && k->range.word[i]; i++) {
+        if (rb_key_word_value(k, i) == v)
+            return k->range.word[i];
+    }
+    return NULL;
 }
 
 /* ---- public key reference ---------------------------------------------------------------- */
@@ -101,6 +161,9 @@ rb_status rb_model_key_info(int i, rb_key_info *info)
     info->range = k->range.text;
     info->doc = k->doc;
     info->default_value = k->default_value;
+    info->type = rb_key_type_name(k->type);
+    info->choices = k->type == RB_KEY_CHOICE ? k->range.words : NULL;
+    info->default_text = rb_key_word_of(k, k->default_value);
     return RB_OK;
 }
 
@@ -108,10 +171,15 @@ rb_status rb_model_key_info(int i, rb_key_info *info)
 
 #define RB_SUGGEST_MAX 64 /* longer names get no suggestion */
 
-/* Levenshtein distance (insert, delete, substitute), or a large number for long strings. */
-static int edit_distance(const char *a, const char *b)
+static char fold_case(char c, bool fold)
 {
-    size_t na = strlen(a), nb = strlen(b);
+    return fold && c >= 'A' && c <= 'Z' ? (char)(c - 'A' + 'a') : c;
+}
+
+/* Levenshtein distance (insert, delete, substitute) of a[0..na-1] and b[0..nb-1], optionally
+ * ignoring ASCII case, or a large number for long strings. */
+static int edit_distance_n(const char *a, size_t na, const char *b, size_t nb, bool fold)
+{
     if (na >= RB_SUGGEST_MAX || nb >= RB_SUGGEST_MAX)
         return RB_SUGGEST_MAX;
     int row[RB_SUGGEST_MAX + 1] = {0};
@@ -121,13 +189,18 @@ static int edit_distance(const char *a, const char *b)
         int diag = row[0];
         row[0] = (int)i;
         for (size_t j = 1; j <= nb; j++) {
-            int subst = diag + (a[i - 1] != b[j - 1]);
+            int subst = diag + (fold_case(a[i - 1], fold) != fold_case(b[j - 1], fold));
             int del = row[j] + 1, ins = row[j - 1] + 1;
             diag = row[j];
             row[j] = subst < del ? (subst < ins ? subst : ins) : (del < ins ? del : ins);
         }
     }
     return row[nb];
+}
+
+static int edit_distance(const char *a, const char *b)
+{
+    return edit_distance_n(a, strlen(a), b, strlen(b), false);
 }
 
 /* Distance of section.key to key k: the same key name in another section counts as 1. */
@@ -177,6 +250,28 @@ void rb_key_suggest_section(const char *section, char *buf, size_t size)
     }
     if (best)
         snprintf(buf, size, " (did you mean [%s]?)", best);
+    else if (size > 0)
+        buf[0] = '\0';
+}
+
+void rb_key_suggest_word(const rb_key_def *k, const char *w, size_t n, char *buf, size_t size)
+{
+    const char *best = NULL;
+    int best_d = RB_SUGGEST_MAX;
+    for (int i = 0; (k->type == RB_KEY_BOOL || k->type == RB_KEY_CHOICE) &&
+                    i < RB_KEY_WORDS_MAX && k->range.word[i];
+         i++) {
+        const char *word = k->range.word[i];
+        int d = edit_distance_n(w, n, word, strlen(word), true);
+        int len = (int)strlen(word);
+        int limit = len < 3 ? 0 : len / 4 > 1 ? len / 4 : 1; /* "2" is no typo of "1" */
+        if (d <= limit && d < best_d) {
+            best = word;
+            best_d = d;
+        }
+    }
+    if (best)
+        snprintf(buf, size, " (did you mean %s?)", best);
     else if (size > 0)
         buf[0] = '\0';
 }

@@ -12,6 +12,11 @@
  *   - a key may appear only once per file (a duplicate is an error: it is almost always a
  *     forgotten earlier line); across files and --set assignments the later one wins.
  * A failed read or set leaves the model as it was.
+ *
+ * Value types (keys.h): numbers (real, integer), booleans and choices (words), and the path of
+ * motion.torque_file, whose CSV table is read when the key is set and then owned by the model
+ * (relative paths are taken from the directory of the model file that names them; for --set
+ * and rb_model_set_key from the current directory).
  */
 #include <errno.h>
 #include <ini.h>
@@ -23,6 +28,7 @@
 
 #include "core/error.h"
 #include "model/keys.h"
+#include "model/torque_table.h"
 #include "rotbeam.h"
 
 #define RB_MODEL_LINE_MAX 200
@@ -121,7 +127,13 @@ rb_status rb_model_create(rb_model **out, rb_error *err)
     return RB_OK;
 }
 
-void rb_model_destroy(rb_model *m) { free(m); }
+void rb_model_destroy(rb_model *m)
+{
+    if (!m)
+        return;
+    rb_torque_table_destroy(m->values.torque_table);
+    free(m);
+}
 
 /* ---- value parsing ------------------------------------------------------------------------- */
 
@@ -132,7 +144,9 @@ typedef enum value_problem {
     VALUE_NOT_INTEGER,
     VALUE_NOT_FINITE,
     VALUE_UNREPRESENTABLE, /* strtod/strtol ERANGE */
-    VALUE_OUT_OF_RANGE
+    VALUE_OUT_OF_RANGE,
+    VALUE_UNKNOWN_WORD, /* a choice */
+    VALUE_NOT_BOOLEAN
 } value_problem;
 
 static const char *problem_text(value_problem p)
@@ -152,6 +166,10 @@ static const char *problem_text(value_problem p)
         return "out of range (not representable as a double)";
     case VALUE_OUT_OF_RANGE:
         return "out of range";
+    case VALUE_UNKNOWN_WORD:
+        return "unknown value";
+    case VALUE_NOT_BOOLEAN:
+        return "not a boolean";
     }
     return "invalid value";
 }
@@ -162,6 +180,8 @@ static rb_status problem_status(value_problem p)
     case VALUE_MISSING:
     case VALUE_NOT_NUMBER:
     case VALUE_NOT_INTEGER:
+    case VALUE_UNKNOWN_WORD:
+    case VALUE_NOT_BOOLEAN:
         return RB_ERR_INVALID;
     default:
         return RB_ERR_RANGE;
@@ -201,11 +221,24 @@ static value_problem parse_double(const char *s, double *out)
     return VALUE_OK;
 }
 
-/* Parses text (leading whitespace already skipped) as a value of key k and range-checks it. */
+/* A boolean or a choice: one of the key's words (case-sensitive, trailing whitespace allowed). */
+static value_problem parse_word(const rb_key_def *k, const char *s, double *out)
+{
+    int i = rb_key_word_index(k, s, (size_t)trimmed_length(s));
+    if (i < 0)
+        return k->type == RB_KEY_BOOL ? VALUE_NOT_BOOLEAN : VALUE_UNKNOWN_WORD;
+    *out = rb_key_word_value(k, i);
+    return VALUE_OK;
+}
+
+/* Parses text (leading whitespace already skipped) as a value of key k and range-checks it.
+ * Not for paths. */
 static value_problem parse_value(const rb_key_def *k, const char *text, double *out)
 {
     if (*text == '\0')
         return VALUE_MISSING;
+    if (k->type == RB_KEY_BOOL || k->type == RB_KEY_CHOICE)
+        return parse_word(k, text, out);
     double v = 0.0;
     value_problem p = k->type == RB_KEY_INT ? parse_int(text, &v) : parse_double(text, &v);
     if (p != VALUE_OK)
@@ -224,8 +257,12 @@ static rb_status value_error(rb_error *err, const char *prefix, const rb_key_def
     if (p == VALUE_MISSING)
         return rb_error_set(err, problem_status(p), "%s%s.%s: missing value, accepted: %s", prefix,
                             k->section, k->key, accepted);
-    return rb_error_set(err, problem_status(p), "%s%s.%s = %.*s: %s, accepted: %s", prefix,
-                        k->section, k->key, trimmed_length(text), text, problem_text(p), accepted);
+    char hint[160] = "";
+    if (p == VALUE_UNKNOWN_WORD || p == VALUE_NOT_BOOLEAN)
+        rb_key_suggest_word(k, text, (size_t)trimmed_length(text), hint, sizeof hint);
+    return rb_error_set(err, problem_status(p), "%s%s.%s = %.*s: %s%s, accepted: %s", prefix,
+                        k->section, k->key, trimmed_length(text), text, problem_text(p), hint,
+                        accepted);
 }
 
 /* ---- width/height versus area/second_moment ----------------------------------------------- */
@@ -286,8 +323,50 @@ static rb_status unknown_key_error(rb_error *err, const char *prefix, const char
                         section, key, section, list);
 }
 
+/* Joins dir (may be NULL or "") and path; an absolute path stays as it is. NULL: no memory. */
+static char *resolve_path(const char *dir, const char *path, size_t n)
+{
+    size_t nd = dir && path[0] != '/' ? strlen(dir) : 0;
+    char *r = malloc(nd + n + 1);
+    if (r) {
+        if (nd)
+            memcpy(r, dir, nd);
+        memcpy(r + nd, path, n);
+        r[nd + n] = '\0';
+    }
+    return r;
+}
+
+/* Reads the table that a path key names (text: the value, leading whitespace skipped) into
+ * *table; an empty value gives no table (NULL). Relative paths start from base_dir. */
+static rb_status read_path(const rb_key_def *k, const char *text, const char *prefix,
+                           const char *base_dir, rb_torque_table **table, rb_error *err)
+{
+    *table = NULL;
+    int n = trimmed_length(text);
+    if (n == 0)
+        return RB_OK;
+    char *path = resolve_path(base_dir, text, (size_t)n);
+    if (!path)
+        return rb_error_set(err, RB_ERR_NOMEM, "%s%s.%s = '%.*s': out of memory", prefix,
+                            k->section, k->key, n, text);
+    rb_error inner = {RB_OK, ""};
+    rb_status s = rb_torque_table_read(path, table, &inner);
+    if (s != RB_OK)
+        rb_error_set(err, s, "%s%s.%s = '%.*s': %s", prefix, k->section, k->key, n, text,
+                     inner.message);
+    free(path);
+    return s;
+}
+
+/*
+ * Sets section.key = value in m. base_dir: where relative paths start (NULL: the current
+ * directory). keep: a torque table that must not be freed when the key is replaced, because it
+ * still belongs to the model that m is a scratch copy of (NULL: none).
+ */
 static rb_status set_key(rb_model *m, const char *section, const char *key, const char *value,
-                         const char *origin, int line, rb_error *err)
+                         const char *origin, int line, const char *base_dir,
+                         const rb_torque_table *keep, rb_error *err)
 {
     if (!m || !section || !key || !value)
         return rb_error_set(err, RB_ERR_INVALID, "rb_model_set_key: NULL argument");
@@ -297,15 +376,27 @@ static rb_status set_key(rb_model *m, const char *section, const char *key, cons
     if (!k)
         return unknown_key_error(err, prefix, section, key);
     const char *text = skip_space(value);
-    double v = 0.0;
-    value_problem p = parse_value(k, text, &v);
-    if (p != VALUE_OK)
-        return value_error(err, prefix, k, text, p);
     rb_key_id id = rb_key_index(k);
-    rb_key_id other = conflicting_key(m, id);
-    if (other != RB_KEY_COUNT)
-        return conflict_error(err, prefix, m, k, text, other);
-    rb_key_store(k, &m->values, v);
+    if (k->type == RB_KEY_PATH) {
+        /* the one path key, motion.torque_file, stores an rb_torque_table * */
+        rb_torque_table *table = NULL;
+        rb_status s = read_path(k, text, prefix, base_dir, &table, err);
+        if (s != RB_OK)
+            return s;
+        rb_torque_table **slot = (rb_torque_table **)((char *)&m->values + k->offset);
+        if (*slot != keep)
+            rb_torque_table_destroy(*slot);
+        *slot = table;
+    } else {
+        double v = 0.0;
+        value_problem p = parse_value(k, text, &v);
+        if (p != VALUE_OK)
+            return value_error(err, prefix, k, text, p);
+        rb_key_id other = conflicting_key(m, id);
+        if (other != RB_KEY_COUNT)
+            return conflict_error(err, prefix, m, k, text, other);
+        rb_key_store(k, &m->values, v);
+    }
     m->set[id] = true;
     format_where(m->where[id], sizeof m->where[id], origin, line);
     rb_error_clear(err);
@@ -315,7 +406,7 @@ static rb_status set_key(rb_model *m, const char *section, const char *key, cons
 rb_status rb_model_set_key(rb_model *m, const char *section, const char *key, const char *value,
                            const char *origin, int line, rb_error *err)
 {
-    return one_line(err, set_key(m, section, key, value, origin, line, err));
+    return one_line(err, set_key(m, section, key, value, origin, line, NULL, NULL, err));
 }
 
 rb_status rb_model_set(rb_model *m, const char *assignment, rb_error *err)
@@ -339,7 +430,7 @@ rb_status rb_model_set(rb_model *m, const char *assignment, rb_error *err)
     } else {
         *eq = '\0';
         *dot = '\0';
-        s = set_key(m, trim(copy), trim(dot + 1), eq + 1, origin, 0, err);
+        s = set_key(m, trim(copy), trim(dot + 1), eq + 1, origin, 0, NULL, NULL, err);
     }
     free(origin);
     free(copy);
@@ -396,6 +487,8 @@ rb_status rb_model_set(rb_model *m, const char *assignment, rb_error *err)
 typedef struct file_parser {
     rb_model *m; /* the scratch copy that receives the assignments */
     const char *path;
+    char *dir;                   /* the directory part of path ("" or ".../"), for torque_file */
+    const rb_torque_table *keep; /* the torque table of the model read into (not the scratch) */
     FILE *f;
     rb_error *err;
     rb_status status;                    /* the first error, RB_OK while there is none */
@@ -463,7 +556,8 @@ static rb_status assign(file_parser *fp, const char *key, const char *value_text
             fp->err, RB_ERR_INVALID,
             "%s:%d: duplicate key %s.%s, already set at line %d (give each key once per file)",
             fp->path, fp->line, k->section, k->key, fp->seen[rb_key_index(k)]);
-    rb_status s = set_key(fp->m, fp->section, key, value, fp->path, fp->line, fp->err);
+    rb_status s =
+        set_key(fp->m, fp->section, key, value, fp->path, fp->line, fp->dir, fp->keep, fp->err);
     if (s == RB_OK)
         fp->seen[rb_key_index(k)] = fp->line;
     return s;
@@ -600,6 +694,13 @@ static rb_status parse_file(file_parser *fp)
     return fp->status;
 }
 
+/* The directory part of path, with its final '/' ("" when there is none); NULL: no memory. */
+static char *directory_of(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    return resolve_path(NULL, path, slash ? (size_t)(slash - path) + 1 : 0);
+}
+
 static rb_status read_ini(rb_model *m, const char *path, rb_error *err)
 {
     FILE *f = fopen(path, "r");
@@ -607,21 +708,30 @@ static rb_status read_ini(rb_model *m, const char *path, rb_error *err)
         return io_error(err, "cannot open", path, errno);
     file_parser *fp = calloc(1, sizeof *fp);
     rb_model *scratch = malloc(sizeof *scratch);
+    char *dir = directory_of(path);
     rb_status s;
-    if (!fp || !scratch) {
+    if (!fp || !scratch || !dir) {
         s = rb_error_set(err, RB_ERR_NOMEM, "reading model file '%s': out of memory", path);
     } else {
-        *scratch = *m;
+        *scratch = *m; /* shares m's torque table until the file sets motion.torque_file */
         fp->m = scratch;
         fp->path = path;
+        fp->dir = dir;
+        fp->keep = m->values.torque_table;
         fp->f = f;
         fp->err = err;
         s = parse_file(fp);
+        rb_torque_table *old = m->values.torque_table, *now = scratch->values.torque_table;
         if (s == RB_OK) {
+            if (now != old)
+                rb_torque_table_destroy(old);
             *m = *scratch;
             rb_error_clear(err);
+        } else if (now != old) {
+            rb_torque_table_destroy(now);
         }
     }
+    free(dir);
     free(scratch);
     free(fp);
     fclose(f);
@@ -668,4 +778,117 @@ rb_status rb_model_params(const rb_model *m, rb_params *out, rb_error *err)
     if (s == RB_OK)
         *out = p;
     return s;
+}
+
+/* ---- simulation options ------------------------------------------------------------------- */
+
+/* The shortest of %.15g, %.16g and %.17g that reads back as v. */
+static void format_number(char *buf, size_t size, double v)
+{
+    for (int digits = 15; digits <= 17; digits++) {
+        snprintf(buf, size, "%.*g", digits, v);
+        if (strtod(buf, NULL) == v)
+            return;
+    }
+}
+
+/* "set at model.ini:3", "set at --set '...'" or "default". */
+static void format_origin(char *buf, size_t size, const rb_model *m, rb_key_id id)
+{
+    if (m->set[id])
+        snprintf(buf, size, "set at %s", m->where[id]);
+    else
+        snprintf(buf, size, "default");
+}
+
+/* "key = value unit (set at ...)" of a numeric key as resolved (value v). */
+static void describe(char *buf, size_t size, const rb_model *m, rb_key_id id, double v,
+                     const char *default_text)
+{
+    const rb_key_def *k = rb_key_get(id);
+    char num[32], origin[RB_WHERE_SIZE + 16];
+    format_number(num, sizeof num, v);
+    if (!m->set[id] && default_text)
+        snprintf(origin, sizeof origin, "default: %s", default_text);
+    else
+        format_origin(origin, sizeof origin, m, id);
+    snprintf(buf, size, "%s.%s = %s %s (%s)", k->section, k->key, num, k->unit, origin);
+}
+
+/* The consistency checks between keys that rb_sim_options_check would report without saying
+ * where the keys were set. */
+static rb_status cross_check(const rb_model *m, const rb_sim_options *o, rb_error *err)
+{
+    char a[RB_WHERE_SIZE + 96], b[RB_WHERE_SIZE + 96];
+    if (!(o->step <= o->duration)) {
+        describe(a, sizeof a, m, RB_KEY_OUTPUT_STEP, o->step, NULL);
+        describe(b, sizeof b, m, RB_KEY_OUTPUT_DURATION, o->duration, NULL);
+        return rb_error_set(err, RB_ERR_RANGE, "%s: out of range, accepted: <= %s", a, b);
+    }
+    const double lp = o->control.ppf_patch_length, L = m->values.params.beam.length;
+    if (!(lp > 0 && lp < L)) {
+        describe(a, sizeof a, m, RB_KEY_PPF_PATCH_LENGTH, lp, "beam.length / 10");
+        describe(b, sizeof b, m, RB_KEY_BEAM_LENGTH, L, NULL);
+        return rb_error_set(err, RB_ERR_RANGE, "%s: out of range, accepted: > 0 and < %s", a, b);
+    }
+    if (o->control.delay > 0 && !(o->control.sample_time > 0)) {
+        describe(a, sizeof a, m, RB_KEY_CONTROL_DELAY, o->control.delay, NULL);
+        describe(b, sizeof b, m, RB_KEY_CONTROL_SAMPLE_TIME, o->control.sample_time, NULL);
+        return rb_error_set(err, RB_ERR_INVALID,
+                            "%s: a delay needs a digital controller, accepted: 0 while %s", a, b);
+    }
+    return RB_OK;
+}
+
+static rb_status sim_options(const rb_model *m, rb_sim_options *out, rb_error *err)
+{
+    if (!m || !out)
+        return rb_error_set(err, RB_ERR_INVALID, "rb_model_sim_options: NULL argument");
+    const rb_model_values *v = &m->values;
+    rb_sim_options o;
+    rb_sim_options_default(&o); /* every field is set below; this covers any added later */
+    o.model = (rb_dyn_model)v->model_type;
+    o.profile = (rb_motion_profile)v->profile;
+    o.speed = v->speed;
+    o.spinup_time = v->spinup_time;
+    o.torque = v->torque; /* the table of motion.torque_file, when given, takes precedence */
+    const rb_torque_table *table = v->torque_table;
+    o.torque_t = table ? table->t : NULL;
+    o.torque_v = table ? table->v : NULL;
+    o.torque_n = table ? table->n : 0;
+    o.tip_deflection = v->tip_deflection;
+    o.rtol = v->rtol;
+    o.atol = v->atol;
+    o.duration = v->duration;
+    o.step = v->step;
+    o.max_steps = v->max_steps;
+    rb_control_options *c = &o.control;
+    c->ppf_enabled = v->ppf_enabled;
+    c->ppf_gain = v->ppf_gain;
+    c->ppf_damping = v->ppf_damping;
+    c->ppf_frequency = v->ppf_frequency;
+    c->ppf_patch_length = m->set[RB_KEY_PPF_PATCH_LENGTH]
+                              ? v->ppf_patch_length
+                              : RB_PPF_PATCH_FRACTION * v->params.beam.length;
+    c->mef_enabled = v->mef_enabled;
+    c->mef_g1 = v->mef_g1;
+    c->mef_g2 = v->mef_g2;
+    c->mef_g3 = v->mef_g3;
+    c->sample_time = v->sample_time;
+    c->delay = v->delay;
+    c->damping_mass = v->damping_mass;
+    c->damping_stiffness = v->damping_stiffness;
+    rb_status s = cross_check(m, &o, err);
+    if (s == RB_OK)
+        s = rb_sim_options_check(&o, err);
+    if (s != RB_OK)
+        return s;
+    *out = o;
+    rb_error_clear(err);
+    return RB_OK;
+}
+
+rb_status rb_model_sim_options(const rb_model *m, rb_sim_options *out, rb_error *err)
+{
+    return one_line(err, sim_options(m, out, err));
 }
