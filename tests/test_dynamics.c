@@ -78,7 +78,23 @@ static rb_params kane_beam(int n)
     return p;
 }
 
-/* frequency from upward zero crossings of the tip deflection (linear interpolation) */
+/* Hann-windowed periodogram of the tip deflection at frequency w */
+static double periodogram(const trace *tr, double w)
+{
+    const double t0 = tr->s[0].t, T = tr->s[tr->n - 1].t - t0;
+    double c = 0, s = 0;
+    for (int i = 0; i < tr->n; i++) {
+        const double t = tr->s[i].t - t0, h = 0.5 - 0.5 * cos(2 * M_PI * t / T);
+        c += h * tr->s[i].tip_deflection * cos(w * t);
+        s += h * tr->s[i].tip_deflection * sin(w * t);
+    }
+    return c * c + s * s;
+}
+
+/* Frequency of the dominant oscillation of the tip: a rough value from the zero crossings,
+   refined by a golden-section search for the peak of the windowed periodogram. A crossing
+   count alone is biased by the higher-mode content of the pluck when a higher frequency is
+   close to a multiple of the first. */
 static double crossing_frequency(const trace *tr, double t_from)
 {
     double first = -1, last = -1;
@@ -92,7 +108,25 @@ static double crossing_frequency(const trace *tr, double t_from)
         last = tc;
     }
     if (count < 3) fail_msg("only %d periods seen", count);
-    return 2 * M_PI * count / (last - first);
+    const double w0 = 2 * M_PI * count / (last - first), g = 0.5 * (sqrt(5.0) - 1);
+    double lo = 0.95 * w0, hi = 1.05 * w0;
+    double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo), f1 = periodogram(tr, x1), f2 = periodogram(tr, x2);
+    while (hi - lo > 1e-10 * w0) {
+        if (f1 > f2) {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = hi - g * (hi - lo);
+            f1 = periodogram(tr, x1);
+        } else {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = lo + g * (hi - lo);
+            f2 = periodogram(tr, x2);
+        }
+    }
+    return 0.5 * (lo + hi);
 }
 
 /* ---- linear algebra and Jacobian --------------------------------------------------------- */
@@ -331,7 +365,9 @@ static void test_pluck_frequency_matches_modes(void **state)
         trace tr = {0};
         run_ok(&p, &o, &tr);
         const double f = crossing_frequency(&tr, 0.0);
-        if (!(fabs(f - w1) < 1e-3 * w1)) fail_msg("case %zu: simulated %.8g rad/s, modal %.8g rad/s", c, f, w1);
+        fprintf(stderr, "case %zu: simulated %.8g modal %.8g rel %.2e\n", c, f, w1, (f - w1) / w1);
+        /* the issue asks for 1e-3; BDF2 at rtol 1e-7 does better */
+        if (!(fabs(f - w1) < 1e-4 * w1)) fail_msg("case %zu: simulated %.8g rad/s, modal %.8g rad/s", c, f, w1);
         free(tr.s);
     }
 }
