@@ -248,7 +248,22 @@ rb_status rb_integrator_create(const rb_dyn *d, const double *q0, const double *
     int flag = IDASetErrHandlerFn(it->ida, silent_errors, it);
     if (!flag) flag = IDAInit(it->ida, residual, 0.0, it->y, it->yp);
     if (!flag) flag = IDASetUserData(it->ida, it);
-    if (!flag) flag = IDASStolerances(it->ida, o->rtol, o->atol);
+    /* Absolute tolerances: atol on the coordinates; on the velocities (which only enter the
+       Newton convergence test, see the error-test note below) atol * 1e3 / T with T the beam's
+       time scale sqrt(rho A L^4 / EI). Without that, the roundoff of x_w = cj x_q - b_q
+       (amplified by cj ~ 1/h) stalls Newton at tiny steps on fine meshes. */
+    if (!flag) {
+        N_Vector av = N_VClone(it->y);
+        if (!av) flag = IDA_MEM_FAIL;
+        else {
+            const rb_fe *fe = d->fe;
+            const double T = sqrt(fe->rhoA * pow(fe->L, 4) / fe->EI);
+            double *AV = N_VGetArrayPointer(av);
+            for (int i = 0; i < 2 * N; i++) AV[i] = i < N ? o->atol : o->atol * 1e3 / T;
+            flag = IDASVtolerances(it->ida, o->rtol, av);
+            N_VDestroy(av);
+        }
+    }
     if (!flag) flag = IDASetLinearSolver(it->ida, it->LS, it->A);
     if (!flag) flag = IDASetJacFn(it->ida, jacobian);
     /* BDF orders above 2 are not A-stable: the undamped stiff bending and axial modes (eigenvalues
