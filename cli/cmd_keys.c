@@ -22,19 +22,22 @@ const cli_command cli_cmd_keys = {"keys", run, "list the model-file keys with un
 
 static const char *or_dash(const char *s) { return s && *s ? s : "-"; }
 
-static void format_default(char *buf, size_t n, double v)
+/* The default as written in a model file: the word of a boolean or choice, else the number. */
+static void format_default(char *buf, size_t n, const rb_key_info *info)
 {
-    if (isnan(v))
+    if (info->default_text)
+        snprintf(buf, n, "%s", info->default_text);
+    else if (isnan(info->default_value))
         snprintf(buf, n, "-");
     else
-        snprintf(buf, n, "%.6g", v);
+        snprintf(buf, n, "%.6g", info->default_value);
 }
 
 static int run(int argc, char **argv)
 {
     int n = rb_model_key_count();
     int wkey = (int)strlen("KEY"), wunit = (int)strlen("UNIT"), wrange = (int)strlen("RANGE");
-    int wdef = (int)strlen("DEFAULT");
+    int wdef = (int)strlen("DEFAULT"), wtype = (int)strlen("TYPE");
     char def[32];
 
     if (argc > 1) {
@@ -59,21 +62,23 @@ static int run(int argc, char **argv)
         wunit = len > wunit ? len : wunit;
         len = (int)strlen(or_dash(info.range));
         wrange = len > wrange ? len : wrange;
-        format_default(def, sizeof def, info.default_value);
+        format_default(def, sizeof def, &info);
         len = (int)strlen(def);
         wdef = len > wdef ? len : wdef;
+        len = (int)strlen(or_dash(info.type));
+        wtype = len > wtype ? len : wtype;
     }
 
-    printf("%-*s  %-*s  %-*s  %-*s  %s\n", wkey, "KEY", wunit, "UNIT", wrange, "RANGE", wdef,
-           "DEFAULT", "DESCRIPTION");
+    printf("%-*s  %-*s  %-*s  %-*s  %-*s  %s\n", wkey, "KEY", wtype, "TYPE", wunit, "UNIT", wrange, "RANGE",
+           wdef, "DEFAULT", "DESCRIPTION");
     for (int k = 0; k < n; k++) {
         rb_key_info info;
         char key[128];
         rb_model_key_info(k, &info);
         snprintf(key, sizeof key, "%s.%s", or_dash(info.section), or_dash(info.key));
-        format_default(def, sizeof def, info.default_value);
-        printf("%-*s  %-*s  %-*s  %-*s  %s\n", wkey, key, wunit, or_dash(info.unit), wrange,
-               or_dash(info.range), wdef, def, or_dash(info.doc));
+        format_default(def, sizeof def, &info);
+        printf("%-*s  %-*s  %-*s  %-*s  %-*s  %s\n", wkey, key, wtype, or_dash(info.type), wunit,
+               or_dash(info.unit), wrange, or_dash(info.range), wdef, def, or_dash(info.doc));
     }
     if (fflush(stdout) != 0 || ferror(stdout))
         return cli_fail("cannot write to standard output");
