@@ -53,7 +53,11 @@ set_target_properties(rotbeam_cli PROPERTIES OUTPUT_NAME rotbeam)
 target_compile_definitions(rotbeam_cli PRIVATE _DEFAULT_SOURCE)
 target_compile_options(rotbeam_cli PRIVATE ${ROTBEAM_WARN})
 target_include_directories(rotbeam_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli)
-target_link_libraries(rotbeam_cli PRIVATE rotbeam PkgConfig::PLPLOT m)
+# OpenMP: `rotbeam paper` runs its independent simulations in parallel (the library is
+# thread-safe); OpenBLAS only for <cblas.h> (openblas_set_num_threads).
+find_package(OpenMP REQUIRED COMPONENTS C)
+target_link_libraries(rotbeam_cli PRIVATE rotbeam PkgConfig::PLPLOT PkgConfig::OPENBLAS
+                      OpenMP::OpenMP_C m)
 
 # ---- install: library, header, pkg-config file, CLI ----------------------------------------
 configure_file(${PROJECT_SOURCE_DIR}/cmake/rotbeam.pc.in ${PROJECT_BINARY_DIR}/rotbeam.pc @ONLY)

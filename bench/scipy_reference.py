@@ -20,10 +20,15 @@ Equations of motion (full model, q = [u; v], v = [v1, th1, ..., vn, thn]):
 First-order form y = [q, q'], y' = A(t) y + b(t): the system is linear in y, so the Jacobian
 is A(t) itself and is handed to Radau as a dense array (jac=).
 
-Mass matrix: M is constant, so a typical user inverts it once (np.linalg.inv) and, since the
-stiffness and gyroscopic matrices are fixed combinations of constant matrices with coefficients
-a'(t)^2 and a"(t), also pre-multiplies those constant matrices by M^-1 once. Each right-hand
-side evaluation is then one dense (N x 2N) mat-vec and each Jacobian a few dense additions.
+Mass matrix: M is constant, so it is inverted once (np.linalg.inv, as a typical user writes)
+and the inverse is applied to the force vector at every call: each right-hand side costs a few
+dense mat-vecs. The Jacobian uses M^-1 K0, M^-1 K1, ... formed once (dense additions per call).
+
+Round-off floor: with a scalar atol the velocity components near the peak deflection (v' -> 0)
+are held to atol in absolute terms, while the accelerations carry round-off of order
+eps*|M^-1||K||q|, which grows like n^4. At atol = 1e-9 Radau's Newton iteration stalls there
+(h -> 1e-7, thousands of steps) from about n = 128 (n = 64 if the right-hand side is written
+as (M^-1 K) @ q). Loosen atol (1e-7) for fine meshes.
 
 Usage:
     /usr/bin/python3 bench/scipy_reference.py --elements 8 --duration 20 --rtol 1e-6 --atol 1e-9 \
@@ -145,9 +150,9 @@ def hub_motion(t, speed, T):
 
 
 class SpinUp:
-    """y' = A(t) y + b(t) with A(t) = [[0, I], [-M^-1 K(t), -M^-1 G(t)]].
+    """y' = [q'; M^-1 f(t, q, q')],  f = a'^2 f1 + a" f2 - (K0 + a'^2 K1 + a" K2) q - a' G1 q'.
 
-    K(t) = K0 + a'^2 K1 + a" K2,  G(t) = a' G1,  M b_w = a'^2 f1 + a" f2.
+    Jacobian  A(t) = [[0, I], [-M^-1 (K0 + a'^2 K1 + a" K2), -a' M^-1 G1]].
     """
 
     def __init__(self, n, model="full", speed=6.0, spinup_time=15.0):
@@ -164,52 +169,50 @@ class SpinUp:
             K0 = np.block([[g["Ku"], Z((nu, nv))], [Z((nv, nu)), g["Kv"]]])
             K1 = np.block([[-g["Mu"], Z((nu, nv))], [Z((nv, nu)), kv2 - g["Mv"]]])
             K2 = np.block([[Z((nu, nu)), -g["Cuv"]], [g["Cuv"].T, Z((nv, nv))]])
-            G1 = 2.0 * K2                                   # [[0, -2Cuv], [2Cvu, 0]]
+            G1 = 2.0 * K2                                   # [[0, -2 Cuv], [2 Cvu, 0]]
             f1 = np.concatenate([g["Ku2"], np.zeros(nv)])
             f2 = np.concatenate([np.zeros(nu), -g["Cv"]])
         elif model in ("simplified", "linear"):
             N = nv
             self.iu, self.iv = slice(0, 0), slice(0, N)
-            M = g["Mv"]
-            K0 = g["Kv"]
-            K1 = kv2 - g["Mv"]
-            K2 = np.zeros((N, N))
-            G1 = np.zeros((N, N))
+            M, K0, K1, f2 = g["Mv"], g["Kv"], kv2 - g["Mv"], -g["Cv"]
+            K2 = G1 = None
             f1 = np.zeros(N)
-            f2 = -g["Cv"]
         else:
             raise ValueError(model)
         self.N = N
-        Minv = np.linalg.inv(M)                 # M is constant: invert once
-        # Second block row of A for each coefficient, with the first-order layout [q, q'].
-        self.A0 = np.zeros((2 * N, 2 * N))
-        self.A0[:N, N:] = np.eye(N)
-        self.A0[N:, :N] = -Minv @ K0
-        self.B1 = np.hstack([-Minv @ K1, np.zeros((N, N))])     # times a'^2
-        self.B2 = np.hstack([-Minv @ K2, np.zeros((N, N))])     # times a"
-        self.Bg = np.hstack([np.zeros((N, N)), -Minv @ G1])     # times a'
-        self.g1 = Minv @ f1
-        self.g2 = Minv @ f2
-        self.has_gyro = model == "full"
+        self.K0, self.K1, self.K2, self.G1, self.f1, self.f2 = K0, K1, K2, G1, f1, f2
+        # M is constant: invert it once (what a typical user writes) and apply the inverse to
+        # the force vector at every call. Do NOT pre-multiply the stiffness by M^-1 for the
+        # right-hand side: (M^-1 K0) @ q cancels far more digits than M^-1 @ (K0 @ q), and that
+        # round-off makes Radau's Newton iteration stall (seen at n = 64: h -> 1e-7 near the
+        # peak deflection, t ~ 6.6 s). For the Jacobian the products are harmless.
+        self.Minv = np.linalg.inv(M)
+        self.J0 = np.zeros((2 * N, 2 * N))
+        self.J0[:N, N:] = np.eye(N)
+        self.J0[N:, :N] = -self.Minv @ K0
+        self.JK1 = -self.Minv @ K1                          # times a'^2
+        self.JK2 = None if K2 is None else -self.Minv @ K2  # times a"
+        self.JG1 = None if G1 is None else -self.Minv @ G1  # times a'
 
     def jac(self, t, y):
         w, a = hub_motion(t, self.speed, self.T)
-        A = self.A0.copy()
-        lower = A[self.N:]
-        lower += (w * w) * self.B1
-        if self.has_gyro:
-            lower += a * self.B2 + w * self.Bg
-        return A
+        N = self.N
+        J = self.J0.copy()
+        J[N:, :N] += (w * w) * self.JK1
+        if self.JK2 is not None:
+            J[N:, :N] += a * self.JK2
+            J[N:, N:] = w * self.JG1
+        return J
 
     def rhs(self, t, y):
         w, a = hub_motion(t, self.speed, self.T)
         N = self.N
-        dy = self.A0 @ y
-        acc = dy[N:]
-        acc += (w * w) * (self.B1 @ y) + (w * w) * self.g1 + a * self.g2
-        if self.has_gyro:
-            acc += a * (self.B2 @ y) + w * (self.Bg @ y)
-        return dy
+        q, qd = y[:N], y[N:]
+        f = (w * w) * self.f1 + a * self.f2 - self.K0 @ q - (w * w) * (self.K1 @ q)
+        if self.K2 is not None:
+            f -= a * (self.K2 @ q) + w * (self.G1 @ qd)
+        return np.concatenate([qd, self.Minv @ f])
 
     def tip(self, y):
         """Tip deflection v(L) and tip axial displacement u(L) from states (rows = DOFs)."""

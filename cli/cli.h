@@ -22,7 +22,10 @@
 enum {
     CLI_EXIT_OK = 0,
     CLI_EXIT_FAILURE = 1, /**< the work failed: bad model, solver error, cannot write output */
-    CLI_EXIT_USAGE = 2    /**< the command line is wrong: unknown command/option, bad option value */
+    CLI_EXIT_USAGE = 2,   /**< the command line is wrong: unknown command/option, bad option value */
+    CLI_EXIT_UNSTABLE = 3, /**< stability: the linearised closed loop is unstable */
+    CLI_EXIT_SOLVER = 4   /**< simulate: the time integration stopped early (RB_ERR_SOLVER or
+                               RB_ERR_NONFINITE); the rows computed so far were kept */
 };
 
 /** Runs a command; argv[0] is the command name. Returns the exit status. */
@@ -37,6 +40,10 @@ typedef struct cli_command {
 
 /* The commands (one file each). */
 extern const cli_command cli_cmd_modes;
+extern const cli_command cli_cmd_simulate;
+extern const cli_command cli_cmd_stability;
+extern const cli_command cli_cmd_linearize;
+extern const cli_command cli_cmd_paper;
 extern const cli_command cli_cmd_keys;
 extern const cli_command cli_cmd_version;
 

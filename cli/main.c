@@ -11,6 +11,10 @@
 /* The commands, in the order the help lists them. Add new ones here (and in cli.h). */
 static const cli_command *const commands[] = {
     &cli_cmd_modes,
+    &cli_cmd_simulate,
+    &cli_cmd_stability,
+    &cli_cmd_linearize,
+    &cli_cmd_paper,
     &cli_cmd_keys,
     &cli_cmd_version,
 };
@@ -42,7 +46,9 @@ static void print_overview(FILE *out)
     fprintf(out, "  %-*s  %s\n", width, "help", "show this list, or the options of one command");
     fprintf(out, "\n"
                  "'rotbeam help <command>' or 'rotbeam <command> --help' shows a command's options.\n"
-                 "Exit status: 0 done, 1 failed, 2 bad command line.\n");
+                 "Exit status: 0 done, 1 failed, 2 bad command line, 4 simulation stopped early\n"
+                 "(simulate: the rows computed so far are kept).\n");
+    fputs("3 the linearised closed loop is unstable (stability).\n", out);
 }
 
 static int help(int argc, char **argv)

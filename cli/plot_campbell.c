@@ -1,27 +1,18 @@
 /*
- * Campbell diagrams with PLplot (see plot_campbell.h). All PLplot calls of the tool are here.
- *
- * PLplot pitfalls handled here: it prompts on stdin for a device when the requested driver is
- * missing (so the driver list is checked with plgDevs first), its default background is black
- * (set white), it may print to stdout/stderr (both are pointed at /dev/null while it runs), and
- * on a fatal error it calls exit() (the exit handler reports the error and removes temporary
- * files first).
+ * Campbell diagrams with PLplot (see plot_campbell.h). The PLplot pitfalls (a prompt for a
+ * missing driver, the black default background, its messages on stdout/stderr, its exit() on a
+ * fatal error) are handled by plot_common.c, which sets up the page.
  */
-#include <fcntl.h>
 #include <math.h>
 #include <plplot.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "atomic_file.h"
 #include "plot_campbell.h"
+#include "plot_common.h"
 
-#define PAGE_WIDTH 1200 /* px (pngcairo); svg takes the same numbers */
-#define PAGE_HEIGHT 800
 #define CHAR_SCALE 0.9 /* of PLplot's default character height */
 /* The plot's viewport on the page (normalised); the legend goes in the right margin. */
 #define VP_X0 0.085
@@ -68,139 +59,6 @@ static int branch_colour(int branch)
     return COL_FIRST_BRANCH + (branch > 0 ? branch - 1 : 0) % N_BRANCH_COLOURS;
 }
 
-/* ---- keeping PLplot quiet --------------------------------------------------------------- */
-
-static int saved_stdout = -1, saved_stderr = -1;
-static char plplot_message[256];
-
-static void quiet_begin(void)
-{
-    int null_fd;
-    fflush(stdout);
-    fflush(stderr);
-    null_fd = open("/dev/null", O_WRONLY);
-    if (null_fd < 0)
-        return;
-    saved_stdout = dup(STDOUT_FILENO);
-    saved_stderr = dup(STDERR_FILENO);
-    if (saved_stdout >= 0)
-        dup2(null_fd, STDOUT_FILENO);
-    if (saved_stderr >= 0)
-        dup2(null_fd, STDERR_FILENO);
-    close(null_fd);
-}
-
-static void quiet_end(void)
-{
-    fflush(stdout);
-    fflush(stderr);
-    if (saved_stdout >= 0) {
-        dup2(saved_stdout, STDOUT_FILENO);
-        close(saved_stdout);
-        saved_stdout = -1;
-    }
-    if (saved_stderr >= 0) {
-        dup2(saved_stderr, STDERR_FILENO);
-        close(saved_stderr);
-        saved_stderr = -1;
-    }
-}
-
-/* PLplot warnings: keep the last one for the error message. */
-static void on_plplot_abort(const char *message)
-{
-    size_t n;
-    snprintf(plplot_message, sizeof plplot_message, "%s", message ? message : "");
-    n = strlen(plplot_message);
-    while (n && (plplot_message[n - 1] == '\n' || plplot_message[n - 1] == ' '))
-        plplot_message[--n] = '\0';
-}
-
-/* PLplot is about to exit(): say why on the real stderr and leave no temporary files. */
-static int on_plplot_exit(const char *message)
-{
-    int fd = saved_stderr >= 0 ? saved_stderr : STDERR_FILENO;
-    int n = message ? (int)strcspn(message, "\n") : 0;
-    dprintf(fd, "rotbeam: PLplot failed: %.*s\n", n, message ? message : "");
-    atomic_file_remove_all_temps();
-    return 1; /* exit status */
-}
-
-/* Around every use of PLplot: silence it and install the handlers; plend() before the end. */
-static void plplot_begin(void)
-{
-    quiet_begin();
-    plplot_message[0] = '\0';
-    plsexit(on_plplot_exit);
-    plsabort(on_plplot_abort);
-}
-
-static void plplot_end(void)
-{
-    plsexit(NULL);
-    plsabort(NULL);
-    quiet_end();
-}
-
-/* ---- drivers ---------------------------------------------------------------------------- */
-
-plot_format plot_format_of(const char *path)
-{
-    const char *dot = strrchr(path, '.');
-    const char *slash = strrchr(path, '/');
-    if (!dot || (slash && dot < slash) || dot == path || (slash && dot == slash + 1))
-        return PLOT_FORMAT_UNKNOWN;
-    if (strcasecmp(dot, ".png") == 0)
-        return PLOT_FORMAT_PNG;
-    if (strcasecmp(dot, ".svg") == 0)
-        return PLOT_FORMAT_SVG;
-    return PLOT_FORMAT_UNKNOWN;
-}
-
-static int have_driver(const char *name)
-{
-    const char *menus[256], *names[256];
-    const char **m = menus, **d = names;
-    int n = 256, found = 0;
-    plgDevs(&m, &d, &n); /* n: capacity in, count out; the strings belong to PLplot */
-    for (int k = 0; k < n && !found; k++)
-        found = d[k] && strcmp(d[k], name) == 0;
-    return found;
-}
-
-/* The driver for the format, or NULL. Leaves PLplot's driver table loaded (plend frees it). */
-static const char *pick_driver(plot_format format)
-{
-    if (format == PLOT_FORMAT_PNG)
-        return have_driver("pngcairo") ? "pngcairo" : NULL;
-    if (format == PLOT_FORMAT_SVG)
-        return have_driver("svgcairo") ? "svgcairo" : have_driver("svg") ? "svg" : NULL;
-    return NULL;
-}
-
-static int no_driver(plot_format format, char *err, size_t errsz)
-{
-    snprintf(err, errsz,
-             "PLplot has no %s driver here (%s); install the package plplot-driver-cairo",
-             format == PLOT_FORMAT_PNG ? "PNG" : "SVG",
-             format == PLOT_FORMAT_PNG ? "pngcairo" : "svgcairo or svg");
-    return -1;
-}
-
-int plot_check_driver(plot_format format, char *err, size_t errsz)
-{
-    const char *driver;
-    if (format == PLOT_FORMAT_UNKNOWN) {
-        snprintf(err, errsz, "the plot file name must end in .png or .svg");
-        return -1;
-    }
-    plplot_begin();
-    driver = pick_driver(format);
-    plend(); /* releases the driver table plgDevs loaded */
-    plplot_end();
-    return driver ? 0 : no_driver(format, err, errsz);
-}
-
 /* ---- the diagram ------------------------------------------------------------------------ */
 
 typedef struct point {
@@ -238,17 +96,6 @@ static int axis_exponent(double max)
         e += 3;
     }
     return e;
-}
-
-static void set_palette(void)
-{
-    PLINT r[N_COLOURS], g[N_COLOURS], b[N_COLOURS];
-    for (int k = 0; k < N_COLOURS; k++) {
-        r[k] = palette[k][0];
-        g[k] = palette[k][1];
-        b[k] = palette[k][2];
-    }
-    plscmap0(r, g, b, N_COLOURS);
 }
 
 /* The lines omega = k Omega: different dashes, labelled at their ends. */
@@ -443,7 +290,7 @@ static void draw(const diagram *d, PLFLT *x, PLFLT *y)
     char xlabel[64], ylabel[64];
     size_t start = 0;
 
-    set_palette();
+    plot_set_palette(palette, N_COLOURS);
     pladv(0);
     plschr(0, CHAR_SCALE);
     plvpor(VP_X0, VP_X1, VP_Y0, VP_Y1);
@@ -539,15 +386,12 @@ int plot_campbell(atomic_file *out, const rb_campbell *c, const char *title, cha
                   size_t errsz)
 {
     const char *path = atomic_file_path(out);
-    plot_format format = plot_format_of(path);
     diagram d = {0};
-    const char *driver;
     PLFLT *x = NULL, *y = NULL;
-    struct stat st;
     int rc = -1;
 
     d.title = title;
-    if (format == PLOT_FORMAT_UNKNOWN) {
+    if (plot_format_of(path) == PLOT_FORMAT_UNKNOWN) {
         snprintf(err, errsz, "cannot plot to '%s': the name must end in .png or .svg", path);
         return -1;
     }
@@ -560,28 +404,11 @@ int plot_campbell(atomic_file *out, const rb_campbell *c, const char *title, cha
         goto done;
     }
 
-    plplot_begin();
-    driver = pick_driver(format);
-    if (driver) {
-        plsdev(driver);
-        plsfnam(atomic_file_temp_path(out));
-        plspage(0.0, 0.0, PAGE_WIDTH, PAGE_HEIGHT, 0, 0);
-        plscolbg(255, 255, 255);
-        plinit();
-        draw(&d, x, y);
-    }
-    plend();
-    plplot_end();
-
-    if (!driver) {
-        no_driver(format, err, errsz);
+    if (plot_page_begin(out, PLOT_PAGE_WIDTH, PLOT_PAGE_HEIGHT, err, errsz) != 0)
         goto done;
-    }
-    if (stat(atomic_file_temp_path(out), &st) != 0 || st.st_size == 0) {
-        snprintf(err, errsz, "cannot plot to '%s': PLplot wrote nothing%s%s", path,
-                 plplot_message[0] ? ": " : "", plplot_message);
+    draw(&d, x, y);
+    if (plot_page_end(out, err, errsz) != 0)
         goto done;
-    }
     rc = 0;
 done:
     free(x);

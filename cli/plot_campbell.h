@@ -1,6 +1,7 @@
 /*
  * plot_campbell.h — Campbell diagrams (frequency against hub speed) as PNG or SVG with PLplot.
- * PLplot keeps global state, so every PLplot call of the tool lives in plot_campbell.c.
+ * The file formats, the driver check and the page set-up are plot_common.h's (included here, so
+ * that a command drawing a Campbell diagram needs only this header).
  */
 #ifndef ROTBEAM_CLI_PLOT_CAMPBELL_H
 #define ROTBEAM_CLI_PLOT_CAMPBELL_H
@@ -8,18 +9,8 @@
 #include <stddef.h>
 
 #include "atomic_file.h"
+#include "plot_common.h" /* plot_format, plot_format_of, plot_check_driver */
 #include "rotbeam.h"
-
-typedef enum plot_format { PLOT_FORMAT_UNKNOWN = 0, PLOT_FORMAT_PNG, PLOT_FORMAT_SVG } plot_format;
-
-/** The format named by the file name's extension (.png or .svg, any case). No PLplot call. */
-plot_format plot_format_of(const char *path);
-
-/**
- * Checks that PLplot has a driver for the format (pngcairo; svgcairo or svg), without ever
- * letting PLplot prompt for one. Returns 0, or -1 with the reason in err.
- */
-int plot_check_driver(plot_format format, char *err, size_t errsz);
 
 /**
  * Draws the Campbell diagram of c into the temporary file of `out`; the format comes from the

@@ -1,0 +1,451 @@
+/*
+ * rotbeam linearize: the open-loop plant (rb_plant) linearised about the steady spin, written as
+ * the state-space matrices A, B, C, D (plain CSV) and a description plant.txt in a directory,
+ * for external control-design tools (Octave/MATLAB, python-control).
+ */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <unistd.h>
+
+#include "args.h"
+#include "atomic_file.h"
+#include "cli.h"
+#include "csv.h"
+#include "model_args.h"
+
+static const char usage[] =
+    "Usage: rotbeam linearize [MODEL.ini] [options] -o DIR\n"
+    "\n"
+    "The open-loop plant of the beam on its free hub, linearised about the steady spin\n"
+    "at motion.speed (for a spin-up profile: its final speed), as the state-space model\n"
+    "    x' = A x + B u,   y = C x + D u\n"
+    "for control design in other tools. The state x is the deviation from the steady\n"
+    "spin: the generalized coordinates q, then their rates. Inputs u: the hub torque\n"
+    "and the piezo moment at the patch end x = ppf.patch_length [N m]. Outputs y: the\n"
+    "tip deflection [m], the piezo sensor theta(l_p) [rad] and the root torque\n"
+    "S0 R - M0 [N m]. No controller is applied (the ppf.* and mef.* gains are not\n"
+    "used; ppf.patch_length places the piezo patch). MODEL.ini is read on top of the\n"
+    "built-in defaults (see 'rotbeam keys'); options may come before or after it.\n"
+    "\n"
+    "Options (--opt VALUE and --opt=VALUE both work):\n"
+    "  -o, --output DIR   the directory to write to (required); made if missing\n"
+    "  --set SECTION.KEY=VALUE\n"
+    "                     override one model key after the file; repeatable, applied\n"
+    "                     in order\n"
+    "  -h, --help         show this help\n"
+    "\n"
+    "Files written in DIR (each appears only when complete; when one cannot be\n"
+    "written, those of this run are removed again):\n"
+    "  A.csv, B.csv, C.csv, D.csv\n"
+    "                     the matrices (nx x nx, nx x 2, 3 x nx, 3 x 2): plain\n"
+    "                     comma-separated numbers, no header, one matrix row per\n"
+    "                     line, full double precision\n"
+    "  plant.txt          the operating point, the names and units of the states,\n"
+    "                     inputs and outputs, and how to load the matrices in\n"
+    "                     Octave/MATLAB and python-control\n"
+    "\n"
+    "Exit status: 0 done; 1 failed (model, linearisation, output files); 2 bad\n"
+    "command line.\n"
+    "\n"
+    "Examples:\n"
+    "  rotbeam linearize --set model.type=simplified --set motion.speed=0.3 -o plant\n"
+    "  rotbeam linearize kane.ini --set mesh.elements=10 -o kane-plant\n";
+
+static int run(int argc, char **argv);
+
+const cli_command cli_cmd_linearize = {
+    "linearize", run, "open-loop state-space model (A, B, C, D) about the steady spin, CSV", usage};
+
+#define N_FILES 5
+static const char *const file_names[N_FILES] = {"A.csv", "B.csv", "C.csv", "D.csv", "plant.txt"};
+
+typedef struct linearize_args {
+    const char *model_path;
+    const char **sets; /* the --set values, in order */
+    int nsets;
+    const char *dir;
+} linearize_args;
+
+/* The directories this run made (outermost first), to remove again on failure. */
+typedef struct made_dirs {
+    char **path;
+    int n;
+} made_dirs;
+
+static int bad_value(const char *option, const char *value, const char *expected)
+{
+    return cli_usage_error("linearize", "invalid value '%s' for %s: %s", value, option, expected);
+}
+
+/* Splits the command line into linearize_args. Returns -1 to go on, else an exit status. */
+static int parse(int argc, char **argv, linearize_args *a)
+{
+    int options_done = 0;
+
+    a->sets = malloc((size_t)argc * sizeof *a->sets);
+    if (!a->sets)
+        return cli_fail("out of memory");
+
+    for (int i = 1; i < argc; i++) {
+        const char *arg = argv[i], *value = NULL;
+        int m = 0, is_dir = 0;
+
+        if (options_done || arg[0] != '-' || arg[1] == '\0') {
+            if (a->model_path)
+                return cli_usage_error("linearize",
+                                       "only one model file may be given ('%s', then '%s')",
+                                       a->model_path, arg);
+            a->model_path = arg;
+            continue;
+        }
+        if (strcmp(arg, "--") == 0) {
+            options_done = 1;
+            continue;
+        }
+        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
+            cli_print_usage(&cli_cmd_linearize, stdout);
+            return CLI_EXIT_OK;
+        }
+        if ((m = args_match(argc, argv, &i, "-o", &value)) != 0 ||
+            (m = args_match(argc, argv, &i, "--output", &value)) != 0)
+            is_dir = 1;
+        else if ((m = args_match(argc, argv, &i, "--set", &value)) > 0)
+            a->sets[a->nsets++] = value;
+        if (m < 0)
+            return cli_usage_error("linearize", "option %s needs a value", arg);
+        if (m == 0)
+            return cli_usage_error("linearize", "unknown option '%s'", arg);
+        if (is_dir)
+            a->dir = value; /* the last of a repeated option wins */
+    }
+    return -1;
+}
+
+/* Checks every option value. Returns -1 to go on, else an exit status. */
+static int validate(const linearize_args *a)
+{
+    for (int s = 0; s < a->nsets; s++)
+        if (model_args_check_set(a->sets[s]) != 0)
+            return bad_value("--set", a->sets[s],
+                             "expected SECTION.KEY=VALUE, e.g. motion.speed=0.3");
+    if (!a->dir)
+        return cli_usage_error("linearize", "the output directory is missing: give -o DIR");
+    if (!*a->dir || strcmp(a->dir, "-") == 0)
+        return bad_value("-o", a->dir, "expected a directory name");
+    return -1;
+}
+
+/* ---- the output directory ------------------------------------------------------------------- */
+
+static int is_directory(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0 && S_ISDIR(sb.st_mode);
+}
+
+/*
+ * Makes `dir` and any missing parents (like mkdir -p), recording each one made in *made.
+ * Returns 0, or -1 with the reason in why.
+ */
+static int make_dirs(const char *dir, made_dirs *made, char *why, size_t whysz)
+{
+    size_t len = strlen(dir);
+    char *path = malloc(len + 1);
+    int rc = 0;
+
+    if (!path || !(made->path = calloc(len + 1, sizeof *made->path))) {
+        free(path);
+        snprintf(why, whysz, "cannot create directory '%s': out of memory", dir);
+        return -1;
+    }
+    memcpy(path, dir, len + 1);
+    /* Each prefix ending before a '/' (not the root's), then the whole path. */
+    for (size_t k = 1; k <= len && rc == 0; k++) {
+        char c = path[k];
+        if (c != '/' && c != '\0')
+            continue;
+        if (path[k - 1] == '/')
+            continue; /* "a//b" or a trailing '/' */
+        path[k] = '\0';
+        if (mkdir(path, 0777) == 0) {
+            size_t n = strlen(path);
+            if (!(made->path[made->n] = malloc(n + 1))) {
+                snprintf(why, whysz, "cannot create directory '%s': out of memory", dir);
+                rc = -1;
+            } else {
+                memcpy(made->path[made->n++], path, n + 1);
+            }
+        } else if (errno != EEXIST || !is_directory(path)) {
+            int e = errno == EEXIST ? ENOTDIR : errno;
+            snprintf(why, whysz, "cannot create directory '%s': %s", path, strerror(e));
+            rc = -1;
+        }
+        path[k] = c;
+    }
+    free(path);
+    return rc;
+}
+
+/* Removes the directories made (innermost first; only empty ones go) when `remove` is set,
+ * and releases the list. */
+static void release_dirs(made_dirs *made, int remove)
+{
+    for (int k = made->n - 1; k >= 0; k--) {
+        if (remove)
+            (void)rmdir(made->path[k]);
+        free(made->path[k]);
+    }
+    free(made->path);
+    made->path = NULL;
+    made->n = 0;
+}
+
+static char *join(const char *dir, const char *name)
+{
+    size_t nd = strlen(dir), nn = strlen(name);
+    int slash = nd > 0 && dir[nd - 1] == '/';
+    char *s = malloc(nd + nn + 2);
+    if (s)
+        snprintf(s, nd + nn + 2, "%s%s%s", dir, slash ? "" : "/", name);
+    return s;
+}
+
+/* ---- the files ------------------------------------------------------------------------------ */
+
+/* One matrix, row-major rows x cols, as plain CSV. A failed write shows in ferror(out). */
+static void write_matrix(FILE *out, const double *a, int rows, int cols)
+{
+    char buf[CSV_DOUBLE_SIZE];
+    for (int i = 0; i < rows; i++) {
+        for (int j = 0; j < cols; j++) {
+            if (j > 0)
+                putc(',', out);
+            fputs(csv_double(buf, a[(size_t)i * cols + j] + 0.0), out);
+        }
+        putc('\n', out);
+    }
+}
+
+/* Units and meanings of the inputs and outputs, by the library's names. */
+typedef struct signal_info {
+    const char *name, *unit, *meaning;
+} signal_info;
+
+static const signal_info signals[] = {
+    {"hub_torque", "N m", "torque applied to the hub"},
+    {"piezo_moment", "N m", "piezo moment at the patch end x = l_p (its reaction at the root)"},
+    {"tip_deflection", "m", "transverse tip deflection v(L)"},
+    {"piezo_sensor", "rad", "piezo sensor signal theta(l_p) - theta(0) = theta(l_p)"},
+    {"root_torque", "N m", "torque of the beam on the hub S0 R - M0 (shear S0, moment M0)"},
+};
+
+static const signal_info *signal_of(const char *name)
+{
+    for (size_t k = 0; name && k < sizeof signals / sizeof signals[0]; k++)
+        if (strcmp(signals[k].name, name) == 0)
+            return &signals[k];
+    return NULL;
+}
+
+/* The unit of a state from its name: v_k, u_k [m]; theta_k, alpha, eta [rad]; d.../dt per s. */
+static void state_unit(const char *name, char *buf, size_t n)
+{
+    int rate = strncmp(name, "d", 1) == 0 && strlen(name) > 4 &&
+               strcmp(name + strlen(name) - 3, "/dt") == 0;
+    const char *base = rate ? name + 1 : name, *unit = "";
+
+    if (strncmp(base, "v_", 2) == 0 || strncmp(base, "u_", 2) == 0)
+        unit = "m";
+    else if (strncmp(base, "theta_", 6) == 0 || strncmp(base, "alpha", 5) == 0 ||
+             strncmp(base, "eta", 3) == 0)
+        unit = "rad";
+    snprintf(buf, n, "%s%s", unit, rate && *unit ? "/s" : "");
+}
+
+static const char *profile_note(const rb_sim_options *o)
+{
+    switch (o->profile) {
+    case RB_MOTION_SPINUP:
+        return " (the final speed of the spin-up profile)";
+    case RB_MOTION_TORQUE:
+        return " (the initial speed of the torque profile)";
+    default:
+        return "";
+    }
+}
+
+static void write_description(FILE *out, const model_args *m, const rb_plant *pl)
+{
+    const rb_params *p = &m->params;
+    const rb_sim_options *o = &m->options;
+    int nx, nu, ny;
+
+    rb_plant_size(pl, &nx, &nu, &ny);
+    fprintf(out,
+            "rotbeam %s linearize: the open-loop plant, linearised about the steady spin\n"
+            "\n"
+            "    x' = A x + B u,   y = C x + D u\n"
+            "\n"
+            "Files (plain CSV: comma-separated numbers, no header, one matrix row per line,\n"
+            "full double precision)\n"
+            "  A.csv  %d x %d\n"
+            "  B.csv  %d x %d\n"
+            "  C.csv  %d x %d\n"
+            "  D.csv  %d x %d\n"
+            "\n",
+            rb_version(), nx, nx, nx, nu, ny, nx, ny, nu);
+
+    fprintf(out, "Operating point\n");
+    fprintf(out, "  hub speed   %g rad/s (motion.speed)%s, steady spin: straight beam%s\n",
+            o->speed, profile_note(o), o->model == RB_MODEL_FULL ? ", steady axial stretch" : "");
+    fprintf(out, "  hub         free: its torque is input 1; no controller (the ppf.* and mef.*\n"
+                 "              gains are not applied)\n");
+    fprintf(out, "  model       %s (model.type), %d elements (mesh.elements), a node at the\n"
+                 "              piezo patch end l_p = %g m (ppf.patch_length)\n",
+            model_args_type_name(o->model), p->elements, o->control.ppf_patch_length);
+    fprintf(out,
+            "  beam        L = %g m, rho = %g kg/m^3, E = %g N/m^2, area %g m^2,\n"
+            "              second moment %g m^4\n",
+            p->beam.length, p->beam.density, p->beam.youngs_modulus, p->beam.area,
+            p->beam.second_moment);
+    fprintf(out, "  hub         I_h = %g kg m^2, R = %g m\n", p->hub.inertia, p->hub.radius);
+    fprintf(out, "  damping     C = a M + b K with a = %g 1/s, b = %g s\n",
+            o->control.damping_mass, o->control.damping_stiffness);
+    fputc('\n', out);
+
+    fprintf(out,
+            "States x (nx = %d): the deviation from the steady spin, the generalized\n"
+            "coordinates q, then their rates. v_k, theta_k: transverse deflection and slope at\n"
+            "node k (node 0, the root, is clamped; node %d is the tip); u_k: axial\n"
+            "displacement; alpha: hub angle; eta: PPF filter state (when present)\n",
+            nx, p->elements);
+    fprintf(out, "  %5s  %-16s %s\n", "index", "name", "unit");
+    for (int i = 0; i < nx; i++) {
+        const char *name = rb_plant_state_name(pl, i);
+        char unit[16];
+        state_unit(name ? name : "", unit, sizeof unit);
+        fprintf(out, "  %5d  %-16s %s\n", i + 1, name ? name : "?", unit);
+    }
+    fputc('\n', out);
+
+    for (int part = 0; part < 2; part++) {
+        int n = part == 0 ? nu : ny;
+        fprintf(out, "%s (%s = %d)\n", part == 0 ? "Inputs u" : "Outputs y",
+                part == 0 ? "nu" : "ny", n);
+        fprintf(out, "  %5s  %-16s %-5s %s\n", "index", "name", "unit", "meaning");
+        for (int i = 0; i < n; i++) {
+            const char *name = part == 0 ? rb_plant_input_name(i) : rb_plant_output_name(i);
+            const signal_info *s = signal_of(name);
+            fprintf(out, "  %5d  %-16s %-5s %s\n", i + 1, name ? name : "?", s ? s->unit : "",
+                    s ? s->meaning : "");
+        }
+        fputc('\n', out);
+    }
+    fprintf(out, "Indices count from 1 (Octave/MATLAB rows and columns); in Python subtract 1.\n"
+                 "\n"
+                 "Octave / MATLAB (run in this directory)\n"
+                 "  A = csvread('A.csv'); B = csvread('B.csv');\n"
+                 "  C = csvread('C.csv'); D = csvread('D.csv');\n"
+                 "  %% or A = dlmread('A.csv', ','); in MATLAB also A = readmatrix('A.csv')\n"
+                 "  sys = ss(A, B, C, D);   %% Octave: pkg load control first\n"
+                 "\n"
+                 "Python (numpy, python-control; run in this directory)\n"
+                 "  import numpy, control\n"
+                 "  A, B, C, D = (numpy.loadtxt(f + '.csv', delimiter=',', ndmin=2) for f in 'ABCD')\n"
+                 "  sys = control.ss(A, B, C, D)\n");
+}
+
+/*
+ * Writes the five files into a->dir (made if missing). Each is written to a temporary name and
+ * renamed when complete; when any fails, the files and directories of this run are removed.
+ */
+static int write_files(const linearize_args *a, const model_args *m, const rb_plant *pl)
+{
+    atomic_file *f[N_FILES] = {0};
+    char *path[N_FILES] = {0};
+    int committed[N_FILES] = {0};
+    made_dirs made = {NULL, 0};
+    char why[512];
+    int nx, nu, ny, rc = CLI_EXIT_FAILURE, k;
+
+    rb_plant_size(pl, &nx, &nu, &ny);
+    if (make_dirs(a->dir, &made, why, sizeof why) != 0) {
+        cli_fail("%s", why);
+        goto done;
+    }
+    for (k = 0; k < N_FILES; k++) {
+        if (!(path[k] = join(a->dir, file_names[k]))) {
+            cli_fail("out of memory");
+            goto done;
+        }
+        if (!(f[k] = atomic_file_open(path[k], why, sizeof why))) {
+            cli_fail("%s", why);
+            goto done;
+        }
+    }
+    write_matrix(atomic_file_stream(f[0]), rb_plant_matrix(pl, 'A'), nx, nx);
+    write_matrix(atomic_file_stream(f[1]), rb_plant_matrix(pl, 'B'), nx, nu);
+    write_matrix(atomic_file_stream(f[2]), rb_plant_matrix(pl, 'C'), ny, nx);
+    write_matrix(atomic_file_stream(f[3]), rb_plant_matrix(pl, 'D'), ny, nu);
+    write_description(atomic_file_stream(f[4]), m, pl);
+    /* Everything is written: now the files appear (a write error shows in the commit). */
+    for (k = 0; k < N_FILES; k++) {
+        int c = atomic_file_commit(f[k], why, sizeof why);
+        f[k] = NULL;
+        if (c != 0) {
+            cli_fail("%s", why);
+            goto done;
+        }
+        committed[k] = 1;
+    }
+    rc = CLI_EXIT_OK;
+
+done:
+    for (k = 0; k < N_FILES; k++) {
+        atomic_file_abort(f[k]);
+        if (rc != CLI_EXIT_OK && committed[k])
+            (void)unlink(path[k]);
+        free(path[k]);
+    }
+    release_dirs(&made, rc != CLI_EXIT_OK);
+    return rc;
+}
+
+static int linearize(const linearize_args *a)
+{
+    model_args m;
+    rb_plant *pl = NULL;
+    rb_error err = {RB_OK, ""};
+    rb_status st;
+    int rc;
+
+    /* The model and the linearisation first: when they fail, nothing is created. */
+    if ((st = model_args_load(&m, a->model_path, a->sets, a->nsets, &err)) != RB_OK)
+        return cli_fail_lib(st, &err);
+    if ((st = rb_plant_linearize(&m.params, &m.options, &pl, &err)) != RB_OK)
+        rc = cli_fail_lib(st, &err);
+    else
+        rc = write_files(a, &m, pl);
+    rb_plant_destroy(pl);
+    model_args_release(&m);
+    return rc;
+}
+
+static int run(int argc, char **argv)
+{
+    linearize_args a;
+    int rc;
+
+    memset(&a, 0, sizeof a);
+    rc = parse(argc, argv, &a);
+    if (rc < 0)
+        rc = validate(&a);
+    if (rc < 0)
+        rc = linearize(&a);
+    free(a.sets);
+    return rc;
+}

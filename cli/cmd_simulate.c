@@ -1,0 +1,675 @@
+/*
+ * rotbeam simulate: the time-domain response of the beam on its hub (rb_sim) as CSV, one row
+ * per output time written as it comes, optionally with a plot of the tip deflection and the hub
+ * speed. When the integrator stops early the rows computed so far are kept (FILE.partial) and
+ * the exit status is CLI_EXIT_SOLVER.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "args.h"
+#include "atomic_file.h"
+#include "cli.h"
+#include "csv.h"
+#include "model_args.h"
+#include "plot_campbell.h"
+#include "plot_time.h"
+#include "progress.h"
+
+#define FLUSH_EVERY 0.5   /* s of wall time between flushes of the CSV stream */
+#define PROGRESS_AFTER 1.0 /* s of wall time before the progress bar may appear */
+#define PARTIAL_SUFFIX ".partial"
+/* Above this the dense closed-loop eigenvalue check (O(n^3): seconds at 200 elements, minutes at
+ * 1000) would cost more than many runs; the run then goes ahead unchecked. */
+#define STABILITY_CHECK_MAX_ELEMENTS 160
+
+static const char usage[] =
+    "Usage: rotbeam simulate [MODEL.ini] [options]\n"
+    "\n"
+    "Time-domain response of the flexible beam on its hub, as CSV on stdout or in a\n"
+    "file: one row per output time t = 0, step, 2 step, ..., duration, written as it\n"
+    "is computed. MODEL.ini is read on top of the built-in defaults (see 'rotbeam\n"
+    "keys'); options may come before or after it.\n"
+    "\n"
+    "Options (--opt VALUE and --opt=VALUE both work):\n"
+    "  --set SECTION.KEY=VALUE\n"
+    "                     override one model key after the file; repeatable, applied\n"
+    "                     in order\n"
+    "  -o, --output FILE  write the CSV to FILE instead of stdout ('-': stdout); FILE\n"
+    "                     appears only when the run is complete (see exit status 4)\n"
+    "  --plot FILE        also plot the tip deflection and the hub speed against\n"
+    "                     time; FILE must end in .png or .svg\n"
+    "  -q, --quiet        no progress bar and no summary on stderr (errors still are)\n"
+    "  -h, --help         show this help\n"
+    "\n"
+    "Model keys of the simulation (units, defaults and ranges: 'rotbeam keys'):\n"
+    "  model.type         full: axial + transverse + hub\n"
+    "                     simplified: transverse + hub\n"
+    "                     linear: simplified without the geometric stiffness\n"
+    "  motion.profile     constant: prescribed hub speed motion.speed\n"
+    "                     spinup: prescribed smooth spin-up to motion.speed in\n"
+    "                     motion.spinup_time\n"
+    "                     torque: free hub (hub.inertia) driven by motion.torque or\n"
+    "                     the table motion.torque_file, starting at motion.speed\n"
+    "  motion.speed [rad/s], motion.spinup_time [s], motion.torque [N m]\n"
+    "  initial.tip_deflection\n"
+    "                     static pluck of the tip at t = 0 [m] (0: undeformed)\n"
+    "  solver.rtol, solver.atol, solver.max_steps\n"
+    "                     integrator tolerances and step limit\n"
+    "  output.duration [s], output.step [s]\n"
+    "                     end time and output interval\n"
+    "  ppf.*, mef.*, control.*\n"
+    "                     vibration control: PPF (piezo), MEF (hub motor), sampling\n"
+    "  beam.*, hub.*, mesh.elements\n"
+    "                     the system itself, as for 'rotbeam modes'\n"
+    "\n"
+    "CSV columns (a header line, then one row per output time; SI units):\n"
+    "  t                  time [s]\n"
+    "  tip_deflection     transverse tip deflection v(L) [m], positive in the\n"
+    "                     direction of positive rotation\n"
+    "  tip_axial          axial tip displacement u(L) [m]; 0 for the simplified and\n"
+    "                     linear models\n"
+    "  hub_angle          [rad]\n"
+    "  hub_speed          [rad/s]\n"
+    "  hub_acceleration   [rad/s^2]\n"
+    "  hub_torque         [N m] applied (torque profile) or needed (prescribed\n"
+    "                     motion)\n"
+    "  root_shear         shear force at the root [N]\n"
+    "  root_moment        bending moment at the root [N m]\n"
+    "  energy             Hamiltonian of the system [J]\n"
+    "  angular_momentum   about the hub axis [kg m^2/s]\n"
+    "  ppf_moment         PPF piezo moment G eta [N m]\n"
+    "  filter_state       PPF filter output eta [rad]\n"
+    "  mef_torque         MEF part of hub_torque [N m]\n"
+    "\n"
+    "With PPF or MEF on (and up to 160 elements), a warning on stderr says when the\n"
+    "linearised closed loop is unstable ('rotbeam stability'); the run goes ahead.\n"
+    "\n"
+    "When the integrator stops early (no convergence, the step limit, a diverging\n"
+    "motion), the rows computed up to there are kept: with -o FILE in FILE.partial\n"
+    "(FILE itself is not written, an existing FILE stays as it was); on stdout they\n"
+    "are already written. A plot of them goes to NAME.partial.png (or .svg) for\n"
+    "--plot NAME.png. One line on stderr says when and why the run stopped.\n"
+    "\n"
+    "On a terminal a progress bar shows when the run takes more than a second. A\n"
+    "summary on stderr (simulated and wall time, integrator statistics) ends a run.\n"
+    "\n"
+    "Exit status: 0 done; 1 failed (model, output file; no output file is made);\n"
+    "2 bad command line; 4 the integrator stopped early (partial results kept).\n"
+    "\n"
+    "Examples:\n"
+    "  rotbeam simulate kane.ini --set motion.profile=spinup --set motion.speed=6 \\\n"
+    "      --set output.duration=20 -o spinup.csv --plot spinup.png\n"
+    "  rotbeam simulate --set initial.tip_deflection=0.01 --set output.duration=2\n";
+
+static int run(int argc, char **argv);
+
+const cli_command cli_cmd_simulate = {
+    "simulate", run, "time response to a hub motion (spin-up, torque, pluck), CSV and plot", usage};
+
+#define CSV_HEADER                                                                                 \
+    "t,tip_deflection,tip_axial,hub_angle,hub_speed,hub_acceleration,hub_torque,root_shear,"      \
+    "root_moment,energy,angular_momentum,ppf_moment,filter_state,mef_torque\n"
+
+typedef struct sim_args {
+    const char *model_path;
+    const char **sets; /* the --set values, in order */
+    int nsets;
+    const char *output; /* NULL or "-": stdout */
+    const char *plot;
+    int quiet;
+    plot_format plot_format;
+} sim_args;
+
+/* What the sample callback needs. */
+typedef struct row_writer {
+    FILE *out;
+    long rows;
+    double last_t;        /* t of the last row */
+    double step;          /* output interval [s] */
+    int write_errno;      /* non-zero: a write failed (the run was stopped) */
+    int out_of_memory;    /* the plot data could not be kept (the run was stopped) */
+    time_trace *trace;    /* NULL without --plot */
+    struct timespec last_flush;
+} row_writer;
+
+/* The progress bar, shown only after PROGRESS_AFTER seconds. */
+typedef struct sim_progress {
+    progress bar;
+    int shown; /* allowed at all (terminal, not --quiet, not sharing the terminal with the CSV) */
+} sim_progress;
+
+static double seconds_between(const struct timespec *a, const struct timespec *b)
+{
+    return (double)(b->tv_sec - a->tv_sec) + 1e-9 * (double)(b->tv_nsec - a->tv_nsec);
+}
+
+static double seconds_since(const struct timespec *t0)
+{
+    struct timespec now;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    return seconds_between(t0, &now);
+}
+
+static int bad_value(const char *option, const char *value, const char *expected)
+{
+    return cli_usage_error("simulate", "invalid value '%s' for %s: %s", value, option, expected);
+}
+
+/* Splits the command line into sim_args. Returns -1 to go on, else an exit status. */
+static int parse(int argc, char **argv, sim_args *a)
+{
+    int options_done = 0;
+
+    a->sets = malloc((size_t)argc * sizeof *a->sets);
+    if (!a->sets)
+        return cli_fail("out of memory");
+
+    for (int i = 1; i < argc; i++) {
+        const char *arg = argv[i], *value = NULL;
+        const char **slot = NULL;
+        int m = 0;
+
+        if (options_done || arg[0] != '-' || arg[1] == '\0') {
+            if (a->model_path)
+                return cli_usage_error("simulate",
+                                       "only one model file may be given ('%s', then '%s')",
+                                       a->model_path, arg);
+            a->model_path = arg;
+            continue;
+        }
+        if (strcmp(arg, "--") == 0) {
+            options_done = 1;
+            continue;
+        }
+        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
+            cli_print_usage(&cli_cmd_simulate, stdout);
+            return CLI_EXIT_OK;
+        }
+        if (strcmp(arg, "-q") == 0 || strcmp(arg, "--quiet") == 0) {
+            a->quiet = 1;
+            continue;
+        }
+        {
+            const struct {
+                const char *name;
+                const char **slot;
+            } table[] = {
+                {"-o", &a->output},
+                {"--output", &a->output},
+                {"--plot", &a->plot},
+            };
+            for (size_t k = 0; k < sizeof table / sizeof table[0] && !m; k++)
+                if ((m = args_match(argc, argv, &i, table[k].name, &value)) != 0)
+                    slot = table[k].slot;
+            if (!m && (m = args_match(argc, argv, &i, "--set", &value)) > 0)
+                a->sets[a->nsets++] = value;
+        }
+        if (m < 0)
+            return cli_usage_error("simulate", "option %s needs a value", arg);
+        if (m == 0)
+            return cli_usage_error("simulate", "unknown option '%s'", arg);
+        if (slot)
+            *slot = value; /* the last of a repeated option wins */
+    }
+    return -1;
+}
+
+/* Checks every option value. Returns -1 to go on, else an exit status. */
+static int validate(sim_args *a)
+{
+    for (int s = 0; s < a->nsets; s++)
+        if (model_args_check_set(a->sets[s]) != 0)
+            return bad_value("--set", a->sets[s],
+                             "expected SECTION.KEY=VALUE, e.g. output.duration=20");
+    if (a->output && !*a->output)
+        return bad_value("-o", a->output, "expected a file name, or - for stdout");
+    if (a->plot && (a->plot_format = plot_format_of(a->plot)) == PLOT_FORMAT_UNKNOWN)
+        return bad_value("--plot", a->plot, "expected a file name ending in .png or .svg");
+    if (a->plot && a->output && strcmp(a->plot, a->output) == 0)
+        return cli_usage_error("simulate", "-o and --plot name the same file '%s'", a->plot);
+    return -1;
+}
+
+/* ---- the run ------------------------------------------------------------------------------ */
+
+/*
+ * An output time k*step rounded to 15 significant digits, which removes the binary noise of
+ * products like 3*0.1 = 0.30000000000000004 (the times then print as 0.3); kept only when the
+ * rounding moves the time by a negligible part of the step.
+ */
+static double output_time(double t, double step)
+{
+    char buf[40];
+    double r;
+    snprintf(buf, sizeof buf, "%.15g", t);
+    r = strtod(buf, NULL);
+    return fabs(r - t) <= 1e-9 * step ? r : t;
+}
+
+/* A CSV field; + 0.0 turns -0 into 0. */
+#define FIELD(i, x) csv_double(c[i], (x) + 0.0)
+
+/* rb_sample_fn: one CSV row; flushed every FLUSH_EVERY seconds. Non-zero stops the run. */
+static int on_sample(void *user, const rb_sample *s)
+{
+    row_writer *w = user;
+    char c[14][CSV_DOUBLE_SIZE];
+    struct timespec now;
+
+    errno = 0;
+    if (fprintf(w->out, "%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n",
+                FIELD(0, output_time(s->t, w->step)), FIELD(1, s->tip_deflection),
+                FIELD(2, s->tip_axial), FIELD(3, s->hub_angle), FIELD(4, s->hub_speed),
+                FIELD(5, s->hub_acceleration), FIELD(6, s->hub_torque), FIELD(7, s->root_shear),
+                FIELD(8, s->root_moment), FIELD(9, s->energy), FIELD(10, s->angular_momentum),
+                FIELD(11, s->ppf_moment), FIELD(12, s->filter_state),
+                FIELD(13, s->mef_torque)) < 0) {
+        w->write_errno = errno ? errno : EIO;
+        return 1;
+    }
+    w->rows++;
+    w->last_t = s->t;
+    if (w->trace && time_trace_add(w->trace, s->t, s->tip_deflection, s->hub_speed) != 0) {
+        w->out_of_memory = 1;
+        return 1;
+    }
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    if (seconds_between(&w->last_flush, &now) >= FLUSH_EVERY) {
+        errno = 0;
+        if (fflush(w->out) != 0) {
+            w->write_errno = errno ? errno : EIO;
+            return 1;
+        }
+        w->last_flush = now;
+    }
+    return 0;
+}
+#undef FIELD
+
+/* rb_progress_fn: the fraction t/duration, to the bar once the run has taken a while. */
+static int on_progress(void *user, double fraction)
+{
+    sim_progress *p = user;
+    if (p->shown && seconds_since(&p->bar.start) >= PROGRESS_AFTER)
+        progress_update(&p->bar, fraction);
+    return 0;
+}
+
+/* "kane.ini: full model, spin-up to 6 rad/s in 15 s, PPF control, 20 elements" */
+static void plot_title(char *buf, size_t n, const char *model_path, const rb_sim_options *o,
+                       const rb_params *p)
+{
+    char motion[128], pluck[64] = "";
+    const char *base = model_path ? strrchr(model_path, '/') : NULL;
+
+    base = base ? base + 1 : model_path;
+    switch (o->profile) {
+    case RB_MOTION_SPINUP:
+        snprintf(motion, sizeof motion, "spin-up to %g rad/s in %g s", o->speed, o->spinup_time);
+        break;
+    case RB_MOTION_TORQUE:
+        if (o->torque_t)
+            snprintf(motion, sizeof motion, "free hub, torque table (%d points)", o->torque_n);
+        else
+            snprintf(motion, sizeof motion, "free hub, torque %g N m", o->torque);
+        if (o->speed != 0)
+            snprintf(motion + strlen(motion), sizeof motion - strlen(motion),
+                     " from %g rad/s", o->speed);
+        break;
+    default:
+        snprintf(motion, sizeof motion, "constant hub speed %g rad/s", o->speed);
+        break;
+    }
+    if (o->tip_deflection != 0)
+        snprintf(pluck, sizeof pluck, ", tip pluck %g mm", 1e3 * o->tip_deflection);
+    snprintf(buf, n, "%s%s%s model, %s%s%s, %d elements", base ? base : "", base ? ": " : "",
+             model_args_type_name(o->model), motion, pluck,
+             o->control.ppf_enabled && o->control.mef_enabled ? ", PPF + MEF control"
+             : o->control.ppf_enabled                         ? ", PPF control"
+             : o->control.mef_enabled                         ? ", MEF control"
+                                                              : "",
+             p->elements);
+}
+
+/* "NAME.partial.png" for "NAME.png": the name says what it is, the extension stays. */
+static char *partial_plot_name(const char *plot)
+{
+    const char *dot = strrchr(plot, '.');
+    size_t stem = dot ? (size_t)(dot - plot) : strlen(plot);
+    char *name = malloc(strlen(plot) + sizeof PARTIAL_SUFFIX);
+    if (name)
+        snprintf(name, strlen(plot) + sizeof PARTIAL_SUFFIX, "%.*s%s%s", (int)stem, plot,
+                 PARTIAL_SUFFIX, plot + stem);
+    return name;
+}
+
+static char *concat(const char *a, const char *b)
+{
+    size_t na = strlen(a), nb = strlen(b);
+    char *s = malloc(na + nb + 1);
+    if (s) {
+        memcpy(s, a, na);
+        memcpy(s + na, b, nb + 1);
+    }
+    return s;
+}
+
+/*
+ * Keeps what was written to the temporary file of f under the name `partial`: flushed, synced
+ * and renamed, then f is released (its temporary name no longer exists, so the removal that
+ * atomic_file_abort does finds nothing). Returns 0, or -1 with the reason in why.
+ */
+static int keep_partial(atomic_file *f, const char *partial, char *why, size_t whysz)
+{
+    FILE *s = atomic_file_stream(f);
+    int e = 0;
+
+    if (ferror(s))
+        e = EIO;
+    else if (fflush(s) != 0 || (fsync(fileno(s)) != 0 && errno != EINVAL && errno != EROFS))
+        e = errno ? errno : EIO;
+    else if (rename(atomic_file_temp_path(f), partial) != 0)
+        e = errno;
+    if (e)
+        snprintf(why, whysz, "cannot write '%s': %s", partial, strerror(e));
+    atomic_file_abort(f);
+    return e ? -1 : 0;
+}
+
+/* Commits *f when there is one (and clears it); reports a failure. Returns 0 or -1. */
+static int commit(atomic_file **f)
+{
+    char why[512];
+    int rc = *f ? atomic_file_commit(*f, why, sizeof why) : 0;
+    *f = NULL;
+    if (rc != 0)
+        cli_fail("%s", why);
+    return rc;
+}
+
+static const char *plural(long n, const char *one, const char *many) { return n == 1 ? one : many; }
+
+static void print_summary(const rb_sim_stats *st, double simulated, double duration, int complete,
+                          double wall, long rows)
+{
+    char done[64];
+    if (complete)
+        snprintf(done, sizeof done, "%g s", duration);
+    else
+        snprintf(done, sizeof done, "%.6g s of %g s", simulated, duration);
+    fprintf(stderr, "rotbeam simulate: %s simulated in %.*f s wall, %ld %s\n", done,
+            wall < 10 ? 2 : 1, wall, rows, plural(rows, "row", "rows"));
+    fprintf(stderr,
+            "rotbeam simulate: %ld %s, %ld %s, %ld %s, %ld Newton %s, %ld Newton %s, "
+            "%ld error-test %s\n",
+            st->steps, plural(st->steps, "step", "steps"), st->residual_evals,
+            plural(st->residual_evals, "residual", "residuals"), st->jacobian_evals,
+            plural(st->jacobian_evals, "Jacobian", "Jacobians"), st->newton_iters,
+            plural(st->newton_iters, "iteration", "iterations"), st->newton_fails,
+            plural(st->newton_fails, "failure", "failures"), st->error_test_fails,
+            plural(st->error_test_fails, "failure", "failures"));
+}
+
+/*
+ * The reason in an integrator message into buf, without the library's own "integration stopped
+ * at t = ... s: " lead-in (the tool's line already says where it stopped) and without a final
+ * full stop (a '; ' follows).
+ */
+static const char *stop_reason(const char *message, char *buf, size_t n)
+{
+    static const char lead[] = "integration stopped at t = ";
+    const char *r = message;
+    size_t len;
+    if (strncmp(message, lead, sizeof lead - 1) == 0 && (r = strstr(message, " s: ")) != NULL &&
+        r[4])
+        r += 4;
+    else
+        r = message;
+    snprintf(buf, n, "%s", r);
+    len = strlen(buf);
+    while (len && (buf[len - 1] == '.' || buf[len - 1] == ' ' || buf[len - 1] == '\n'))
+        buf[--len] = '\0';
+    return buf;
+}
+
+/*
+ * With a controller enabled: one warning line on stderr when the linearised closed loop is
+ * unstable (or cannot be analysed); a note (unless quiet) when the mesh is too fine for the
+ * check. The run goes ahead either way.
+ */
+static void warn_if_unstable(const rb_params *p, const rb_sim_options *o, int quiet)
+{
+    rb_stability *s = NULL;
+    rb_error err = {RB_OK, ""};
+    rb_eigenvalue e;
+    rb_status st;
+    int k;
+
+    if (!o->control.ppf_enabled && !o->control.mef_enabled)
+        return;
+    if (p->elements > STABILITY_CHECK_MAX_ELEMENTS) {
+        if (!quiet) {
+            fflush(stdout);
+            fprintf(stderr,
+                    "rotbeam simulate: note: more than %d elements: the stability of the "
+                    "linearised closed loop is not checked (see 'rotbeam stability')\n",
+                    STABILITY_CHECK_MAX_ELEMENTS);
+        }
+        return;
+    }
+    if ((st = rb_stability_compute(p, o, &s, &err)) != RB_OK) {
+        fflush(stdout);
+        fprintf(stderr,
+                "rotbeam simulate: warning: the stability of the linearised closed loop could "
+                "not be checked: %s; running anyway\n",
+                err.message[0] ? err.message : rb_status_text(st));
+        return;
+    }
+    if (rb_stability_verdict(s) == RB_UNSTABLE) {
+        /* The eigenvalue furthest to the right: its real part is the growth rate. */
+        rb_eigenvalue right = {0};
+        char ev[96] = "";
+        int found = 0;
+        for (k = 0; k < rb_stability_count(s); k++)
+            if (rb_stability_get(s, k, &e) == RB_OK && (!found || e.re > right.re)) {
+                right = e;
+                found = 1;
+            }
+        if (found && right.im != 0)
+            snprintf(ev, sizeof ev, " (rightmost eigenvalue %.4g +/- %.4gi 1/s)", right.re,
+                     right.im);
+        else if (found)
+            snprintf(ev, sizeof ev, " (rightmost eigenvalue %.4g 1/s)", right.re);
+        fflush(stdout);
+        fprintf(stderr,
+                "rotbeam simulate: warning: the linearised closed loop is unstable%s; running "
+                "anyway\n",
+                ev);
+    }
+    rb_stability_destroy(s);
+}
+
+static int simulate(sim_args *a)
+{
+    model_args m;
+    rb_sim *sim = NULL;
+    atomic_file *file = NULL, *plot = NULL;
+    rb_params params;
+    rb_sim_options options;
+    rb_sim_stats stats = {0};
+    rb_error err = {RB_OK, ""};
+    rb_status st;
+    row_writer w;
+    time_trace trace;
+    sim_progress prog;
+    struct timespec start;
+    char why[512], title[256];
+    char *partial = NULL, *partial_plot = NULL;
+    int rc = CLI_EXIT_FAILURE, to_stdout = !a->output || strcmp(a->output, "-") == 0;
+    int stopped = 0;
+
+    memset(&w, 0, sizeof w);
+    memset(&trace, 0, sizeof trace);
+
+    /* Fail before the work when the plot cannot be made at all. */
+    if (a->plot && plot_check_driver(a->plot_format, why, sizeof why) != 0)
+        return cli_fail("%s", why);
+
+    /* options.torque_t/torque_v point into m.model: m is released only at the end. */
+    if ((st = model_args_load(&m, a->model_path, a->sets, a->nsets, &err)) != RB_OK)
+        return cli_fail_lib(st, &err);
+    params = m.params;
+    options = m.options;
+
+    /* Open the outputs before the run, so that a bad path fails at once. The plot's file is
+     * made again when the plot is drawn: no temporary plot file sits there during a long run. */
+    if (!to_stdout) {
+        if (!(partial = concat(a->output, PARTIAL_SUFFIX))) {
+            cli_fail("out of memory");
+            goto done;
+        }
+        if (!(file = atomic_file_open(a->output, why, sizeof why))) {
+            cli_fail("%s", why);
+            goto done;
+        }
+        w.out = atomic_file_stream(file);
+    } else {
+        w.out = stdout;
+    }
+    if (a->plot) {
+        if (!(plot = atomic_file_open(a->plot, why, sizeof why))) {
+            cli_fail("%s", why);
+            goto done;
+        }
+        atomic_file_abort(plot);
+        plot = NULL;
+        if (!(partial_plot = partial_plot_name(a->plot))) {
+            cli_fail("out of memory");
+            goto done;
+        }
+        time_trace_init(&trace, floor(options.duration / options.step + 1e-9) + 2);
+        w.trace = &trace;
+    }
+
+    warn_if_unstable(&params, &options, a->quiet);
+
+    clock_gettime(CLOCK_MONOTONIC, &start);
+    if ((st = rb_sim_create(&params, &options, &sim, &err)) != RB_OK)
+        goto lib_error;
+
+    if (fputs(CSV_HEADER, w.out) < 0) {
+        w.write_errno = errno ? errno : EIO;
+    } else {
+        progress_begin(&prog.bar, "simulate");
+        /* Not over rows that go to the same terminal. */
+        prog.shown = !a->quiet && !(to_stdout && isatty(STDOUT_FILENO));
+        w.last_flush = start;
+        w.step = options.step;
+        st = rb_sim_run(sim, on_sample, &w, on_progress, &prog, &err);
+        progress_end(&prog.bar);
+        rb_sim_get_stats(sim, &stats);
+        if (!w.write_errno && (fflush(w.out) != 0 || ferror(w.out)))
+            w.write_errno = errno ? errno : EIO;
+        stopped = st == RB_ERR_SOLVER || st == RB_ERR_NONFINITE;
+        if (!a->quiet)
+            print_summary(&stats, stopped ? stats.t_reached : w.last_t, options.duration,
+                          st == RB_OK, seconds_since(&start), w.rows);
+    }
+
+    if (w.write_errno) {
+        if (to_stdout)
+            cli_fail("cannot write to standard output: %s", strerror(w.write_errno));
+        else
+            cli_fail("cannot write '%s': %s", a->output, strerror(w.write_errno));
+        goto done;
+    }
+    if (w.out_of_memory) {
+        cli_fail("out of memory keeping the data for the plot (after %ld rows)", w.rows);
+        goto done;
+    }
+
+    if (st == RB_ERR_SOLVER || st == RB_ERR_NONFINITE) {
+        /* Keep what was computed, under names that say it is incomplete; then one line says
+         * when and why the run stopped and where the results are. */
+        char where[1200], reason[RB_ERROR_MESSAGE_SIZE];
+        int kept = 0, plotted = 0;
+        if (file) {
+            kept = keep_partial(file, partial, why, sizeof why) == 0;
+            file = NULL;
+            if (kept)
+                snprintf(where, sizeof where, "partial results in %s", partial);
+            else
+                snprintf(where, sizeof where, "the partial results were lost: %s", why);
+        } else {
+            snprintf(where, sizeof where, "partial results on standard output");
+        }
+        if (a->plot && (kept || to_stdout) && w.rows > 0) {
+            plot_time_info info = {title, options.duration, options.atol, 1, stats.t_reached};
+            plot_title(title, sizeof title, a->model_path, &options, &params);
+            if (!(plot = atomic_file_open(partial_plot, why, sizeof why)) ||
+                plot_time(plot, &trace, &info, why, sizeof why) != 0)
+                cli_fail("%s", why);
+            else
+                plotted = commit(&plot) == 0;
+        }
+        if (plotted)
+            snprintf(where + strlen(where), sizeof where - strlen(where), "%s%s",
+                     to_stdout ? ", plot in " : " and ", partial_plot);
+        fflush(stdout);
+        fprintf(stderr, "rotbeam: simulation stopped at t = %.9g s: %s; %s\n", stats.t_reached,
+                err.message[0] ? stop_reason(err.message, reason, sizeof reason)
+                               : rb_status_text(st),
+                where);
+        rc = CLI_EXIT_SOLVER;
+        goto done;
+    }
+    if (st != RB_OK)
+        goto lib_error;
+
+    if (a->plot) {
+        plot_time_info info = {title, options.duration, options.atol, 0, NAN};
+        plot_title(title, sizeof title, a->model_path, &options, &params);
+        if (!(plot = atomic_file_open(a->plot, why, sizeof why)) ||
+            plot_time(plot, &trace, &info, why, sizeof why) != 0) {
+            cli_fail("%s", why);
+            goto done;
+        }
+    }
+    /* Everything is written: now the files appear. */
+    if (commit(&plot) == 0 && commit(&file) == 0)
+        rc = CLI_EXIT_OK;
+    goto done;
+
+lib_error:
+    cli_fail_lib(st, &err);
+done:
+    atomic_file_abort(plot);
+    atomic_file_abort(file);
+    time_trace_free(&trace);
+    free(partial);
+    free(partial_plot);
+    rb_sim_destroy(sim);
+    model_args_release(&m);
+    return rc;
+}
+
+static int run(int argc, char **argv)
+{
+    sim_args a;
+    int rc;
+
+    memset(&a, 0, sizeof a);
+    rc = parse(argc, argv, &a);
+    if (rc < 0)
+        rc = validate(&a);
+    if (rc < 0)
+        rc = simulate(&a);
+    free(a.sets);
+    return rc;
+}

@@ -1,0 +1,408 @@
+/*
+ * rotbeam stability: the eigenvalues of the closed loop (plant + ideal PPF/MEF controllers)
+ * linearised about the steady spin (rb_stability), as a table on stdout with a verdict; the exit
+ * status says unstable (CLI_EXIT_UNSTABLE). Optionally every eigenvalue as CSV.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "args.h"
+#include "atomic_file.h"
+#include "cli.h"
+#include "csv.h"
+#include "model_args.h"
+
+#define DEFAULT_ROWS 12 /* eigenvalues shown without --all */
+
+static const char usage[] =
+    "Usage: rotbeam stability [MODEL.ini] [options]\n"
+    "\n"
+    "Stability of the controlled beam: the equations of motion with the ideal\n"
+    "(continuous) PPF and MEF controllers of the model are linearised about the steady\n"
+    "spin at motion.speed (for a spin-up profile: its final speed; straight beam,\n"
+    "steady axial stretch) and the eigenvalues of the closed loop are computed.\n"
+    "MODEL.ini is read on top of the built-in defaults (see 'rotbeam keys'); options\n"
+    "may come before or after it.\n"
+    "\n"
+    "Options (--opt VALUE and --opt=VALUE both work):\n"
+    "  --set SECTION.KEY=VALUE\n"
+    "                     override one model key after the file; repeatable, applied\n"
+    "                     in order\n"
+    "  -o, --output FILE  also write every eigenvalue to the CSV file FILE (it\n"
+    "                     appears only when complete)\n"
+    "  --all              list every eigenvalue, not only the 12 lowest\n"
+    "  -h, --help         show this help\n"
+    "\n"
+    "Output on stdout: the operating point, then the eigenvalues lambda with\n"
+    "Im >= 0 (one per conjugate pair), sorted by |lambda|: the 12 lowest (and the\n"
+    "least damped one if it is above them), or all with --all. Columns: index, Re\n"
+    "and Im [1/s], the frequency |lambda| [rad/s] and [Hz], the damping ratio\n"
+    "zeta = -Re/|lambda| (negative: a growing mode), a note (the rigid hub mode,\n"
+    "the least damped mode). Then lines giving the least damped mode, the\n"
+    "effective hub inertia of the ideal MEF loop (I_h + I_b - (1 + g3) C_v M^-1 C_v^T;\n"
+    "negative beyond the g3 limit), a note when control.sample_time > 0 (a digital\n"
+    "controller is analysed as its ideal continuous limit), for an unstable loop\n"
+    "with MEF the largest g3 in [0, mef.g3] that keeps it stable (the other gains as\n"
+    "given), and last a line 'verdict: stable', 'verdict: marginal' (eigenvalues on\n"
+    "the imaginary axis within 1e-7 |lambda|, e.g. the undamped plant or the rigid\n"
+    "hub, none to the right) or 'verdict: unstable'.\n"
+    "\n"
+    "CSV columns (a header line, then one row per eigenvalue with Im >= 0):\n"
+    "  index              as in the table, from 1, by increasing |lambda|\n"
+    "  re, im             the eigenvalue [1/s]\n"
+    "  frequency_rad_s    |lambda| [rad/s]; frequency_hz = |lambda| / (2 pi)\n"
+    "  damping_ratio      -re / |lambda|\n"
+    "  rigid              1 for the rigid hub rotation (|lambda| ~ 0), else 0\n"
+    "\n"
+    "Exit status: 0 stable or marginal; 1 failed (model, eigenvalues, output file);\n"
+    "2 bad command line; 3 unstable.\n"
+    "\n"
+    "Examples:\n"
+    "  rotbeam stability --set model.type=simplified --set motion.speed=0.3 \\\n"
+    "      --set ppf.enabled=true --set mef.enabled=true --set mef.g1=90 \\\n"
+    "      --set mef.g2=30 --set mef.g3=30\n"
+    "  rotbeam stability case2.ini --all -o eigenvalues.csv\n";
+
+static int run(int argc, char **argv);
+
+const cli_command cli_cmd_stability = {
+    "stability", run, "closed-loop eigenvalues about the steady spin, stability verdict", usage};
+
+#define CSV_HEADER "index,re,im,frequency_rad_s,frequency_hz,damping_ratio,rigid\n"
+
+typedef struct stability_args {
+    const char *model_path;
+    const char **sets; /* the --set values, in order */
+    int nsets;
+    const char *output; /* NULL: no CSV */
+    int all;
+} stability_args;
+
+/* What was computed, before anything is printed. */
+typedef struct stability_result {
+    rb_stability *s;
+    int n;
+    rb_eigenvalue *ev; /* n */
+    int least;         /* rb_stability_least_damped */
+    rb_verdict verdict;
+    double inertia;
+    int have_g3;       /* unstable with MEF: the line about the largest stable g3 is printed */
+    int g3_status;     /* 0: g3_limit found; 1: unstable already at g3 = 0; 2: mef.g3 <= 0 */
+    double g3_limit;
+} stability_result;
+
+static int bad_value(const char *option, const char *value, const char *expected)
+{
+    return cli_usage_error("stability", "invalid value '%s' for %s: %s", value, option, expected);
+}
+
+/* Splits the command line into stability_args. Returns -1 to go on, else an exit status. */
+static int parse(int argc, char **argv, stability_args *a)
+{
+    int options_done = 0;
+
+    a->sets = malloc((size_t)argc * sizeof *a->sets);
+    if (!a->sets)
+        return cli_fail("out of memory");
+
+    for (int i = 1; i < argc; i++) {
+        const char *arg = argv[i], *value = NULL;
+        int m = 0, is_output = 0;
+
+        if (options_done || arg[0] != '-' || arg[1] == '\0') {
+            if (a->model_path)
+                return cli_usage_error("stability",
+                                       "only one model file may be given ('%s', then '%s')",
+                                       a->model_path, arg);
+            a->model_path = arg;
+            continue;
+        }
+        if (strcmp(arg, "--") == 0) {
+            options_done = 1;
+            continue;
+        }
+        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
+            cli_print_usage(&cli_cmd_stability, stdout);
+            return CLI_EXIT_OK;
+        }
+        if (strcmp(arg, "--all") == 0) {
+            a->all = 1;
+            continue;
+        }
+        if ((m = args_match(argc, argv, &i, "-o", &value)) != 0 ||
+            (m = args_match(argc, argv, &i, "--output", &value)) != 0)
+            is_output = 1;
+        else if ((m = args_match(argc, argv, &i, "--set", &value)) > 0)
+            a->sets[a->nsets++] = value;
+        if (m < 0)
+            return cli_usage_error("stability", "option %s needs a value", arg);
+        if (m == 0)
+            return cli_usage_error("stability", "unknown option '%s'", arg);
+        if (is_output)
+            a->output = value; /* the last of a repeated option wins */
+    }
+    return -1;
+}
+
+/* Checks every option value. Returns -1 to go on, else an exit status. */
+static int validate(const stability_args *a)
+{
+    for (int s = 0; s < a->nsets; s++)
+        if (model_args_check_set(a->sets[s]) != 0)
+            return bad_value("--set", a->sets[s],
+                             "expected SECTION.KEY=VALUE, e.g. motion.speed=0.3");
+    if (a->output && (!*a->output || strcmp(a->output, "-") == 0))
+        return bad_value("-o", a->output,
+                         "expected a file name (the table goes to standard output)");
+    return -1;
+}
+
+/* ---- the computation ------------------------------------------------------------------------ */
+
+static void result_free(stability_result *r)
+{
+    rb_stability_destroy(r->s);
+    free(r->ev);
+    memset(r, 0, sizeof *r);
+}
+
+/* Everything that can fail, before any output. Returns 0, or an exit status (reported). */
+static int compute(const model_args *m, stability_result *r)
+{
+    const rb_sim_options *o = &m->options;
+    rb_error err = {RB_OK, ""};
+    rb_status st;
+
+    memset(r, 0, sizeof *r);
+    if ((st = rb_stability_compute(&m->params, o, &r->s, &err)) != RB_OK)
+        return cli_fail_lib(st, &err);
+    r->n = rb_stability_count(r->s);
+    r->least = rb_stability_least_damped(r->s);
+    r->verdict = rb_stability_verdict(r->s);
+    r->inertia = rb_stability_effective_inertia(r->s);
+    if (r->n > 0 && !(r->ev = malloc((size_t)r->n * sizeof *r->ev)))
+        return cli_fail("out of memory");
+    for (int k = 0; k < r->n; k++)
+        if ((st = rb_stability_get(r->s, k, &r->ev[k])) != RB_OK)
+            return cli_fail("cannot read eigenvalue %d of %d: %s", k + 1, r->n,
+                            rb_status_text(st));
+
+    if (r->verdict == RB_UNSTABLE && o->control.mef_enabled) {
+        r->have_g3 = 1;
+        if (!(o->control.mef_g3 > 0)) {
+            r->g3_status = 2;
+        } else {
+            st = rb_stability_largest_g3(&m->params, o, o->control.mef_g3, &r->g3_limit, &err);
+            if (st == RB_ERR_RANGE)
+                r->g3_status = 1; /* unstable already with g3 = 0 (g3_max is valid here) */
+            else if (st != RB_OK)
+                return cli_fail_lib(st, &err);
+        }
+    }
+    return 0;
+}
+
+/* ---- the report ----------------------------------------------------------------------------- */
+
+static int controller_enabled(const rb_sim_options *o)
+{
+    return o->control.ppf_enabled || o->control.mef_enabled;
+}
+
+/* "at 0.3 rad/s (the final speed of the spin-up)" and the hub, into buf. */
+static void operating_point(char *buf, size_t n, const rb_sim_options *o)
+{
+    switch (o->profile) {
+    case RB_MOTION_SPINUP:
+        snprintf(buf, n, "%g rad/s (the final speed of the spin-up), hub %s", o->speed,
+                 o->control.mef_enabled ? "driven by MEF" : "prescribed");
+        break;
+    case RB_MOTION_TORQUE:
+        snprintf(buf, n, "%g rad/s (the initial speed of the torque profile), hub free%s",
+                 o->speed, o->control.mef_enabled ? " with MEF" : "");
+        break;
+    default:
+        snprintf(buf, n, "%g rad/s, hub %s", o->speed,
+                 o->control.mef_enabled ? "driven by MEF" : "prescribed");
+        break;
+    }
+}
+
+static void print_header(const model_args *m, int n)
+{
+    const rb_sim_options *o = &m->options;
+    const rb_control_options *c = &o->control;
+    char op[160];
+
+    operating_point(op, sizeof op, o);
+    printf("closed loop linearised about the steady spin at %s\n", op);
+    printf("model: %s, %d elements; %d eigenvalues with Im >= 0\n",
+           model_args_type_name(o->model), m->params.elements, n);
+    if (c->ppf_enabled)
+        printf("PPF: gain %g, filter %g rad/s, damping %g, patch 0 .. %g m\n", c->ppf_gain,
+               c->ppf_frequency, c->ppf_damping, c->ppf_patch_length);
+    else
+        printf("PPF: off\n");
+    if (c->mef_enabled)
+        printf("MEF: g1 = %g N m/rad, g2 = %g N m s/rad, g3 = %g\n", c->mef_g1, c->mef_g2,
+               c->mef_g3);
+    else
+        printf("MEF: off\n");
+    if (c->damping_mass != 0 || c->damping_stiffness != 0)
+        printf("structural damping: C = %g M + %g K\n", c->damping_mass, c->damping_stiffness);
+    putchar('\n');
+}
+
+static void print_row(int k, const rb_eigenvalue *e, int least)
+{
+    const char *note = e->rigid ? "rigid hub" : k == least ? "least damped" : "";
+    printf("%5d %14.6g %14.6g %14.6g %12.6g %11.4g  %s\n", k + 1, e->re + 0.0, e->im + 0.0,
+           e->frequency, e->frequency / (2 * M_PI), e->damping_ratio + 0.0, note);
+}
+
+static void print_table(const stability_result *r, int all)
+{
+    int shown = all || r->n <= DEFAULT_ROWS ? r->n : DEFAULT_ROWS;
+
+    printf("%5s %14s %14s %14s %12s %11s  %s\n", "#", "Re [1/s]", "Im [1/s]", "freq [rad/s]",
+           "freq [Hz]", "zeta", "note");
+    for (int k = 0; k < shown; k++)
+        print_row(k, &r->ev[k], r->least);
+    if (shown < r->n) {
+        if (r->least >= shown) {
+            printf("%5s\n", "...");
+            print_row(r->least, &r->ev[r->least], r->least);
+        }
+        printf("(the %d lowest of %d eigenvalues%s; --all lists every one)\n", shown, r->n,
+               r->least >= shown ? " and the least damped one" : "");
+    }
+    putchar('\n');
+}
+
+static void print_summary(const model_args *m, const stability_result *r)
+{
+    const rb_sim_options *o = &m->options;
+
+    if (r->least >= 0) {
+        const rb_eigenvalue *e = &r->ev[r->least];
+        printf("least damped: #%d, %.6g rad/s (%.6g Hz), zeta = %.4g, Re = %.6g 1/s\n",
+               r->least + 1, e->frequency, e->frequency / (2 * M_PI), e->damping_ratio + 0.0,
+               e->re + 0.0);
+    } else {
+        printf("least damped: none (no eigenvalue apart from the rigid hub mode)\n");
+    }
+
+    if (isfinite(r->inertia) && o->control.mef_enabled)
+        printf("effective hub inertia of the ideal MEF loop: %.6g kg m^2\n", r->inertia);
+    else if (isfinite(r->inertia))
+        printf("effective hub inertia: %.6g kg m^2 (free hub, no MEF)\n", r->inertia);
+    else
+        printf("effective hub inertia: none (hub prescribed)\n");
+
+    if (o->control.sample_time > 0 && controller_enabled(o)) {
+        if (o->control.delay > 0)
+            printf("note: the digital controller (control.sample_time = %g s, control.delay = "
+                   "%g s) is analysed as its ideal continuous limit\n",
+                   o->control.sample_time, o->control.delay);
+        else
+            printf("note: the digital controller (control.sample_time = %g s) is analysed as "
+                   "its ideal continuous limit\n",
+                   o->control.sample_time);
+    }
+
+    if (r->have_g3) {
+        if (r->g3_status == 0)
+            printf("largest stable g3 for these gains: %.6g (searched in [0, %g])\n", r->g3_limit,
+                   o->control.mef_g3);
+        else if (r->g3_status == 1)
+            printf("largest stable g3 for these gains: none (unstable already with g3 = 0)\n");
+        else
+            printf("largest stable g3 for these gains: none (mef.g3 = %g is not above 0)\n",
+                   o->control.mef_g3);
+    }
+    printf("verdict: %s\n", rb_verdict_name(r->verdict));
+}
+
+static int write_csv(FILE *out, const stability_result *r)
+{
+    char re[CSV_DOUBLE_SIZE], im[CSV_DOUBLE_SIZE], w[CSV_DOUBLE_SIZE], hz[CSV_DOUBLE_SIZE];
+    char z[CSV_DOUBLE_SIZE];
+
+    if (fputs(CSV_HEADER, out) < 0)
+        return -1;
+    for (int k = 0; k < r->n; k++) {
+        const rb_eigenvalue *e = &r->ev[k];
+        if (fprintf(out, "%d,%s,%s,%s,%s,%s,%d\n", k + 1, csv_double(re, e->re + 0.0),
+                    csv_double(im, e->im + 0.0), csv_double(w, e->frequency),
+                    csv_double(hz, e->frequency / (2 * M_PI)),
+                    csv_double(z, e->damping_ratio + 0.0), e->rigid ? 1 : 0) < 0)
+            return -1;
+    }
+    return 0;
+}
+
+static int stability(const stability_args *a)
+{
+    model_args m;
+    stability_result r;
+    atomic_file *file = NULL;
+    rb_error err = {RB_OK, ""};
+    rb_status st;
+    char why[512];
+    int rc;
+
+    memset(&r, 0, sizeof r);
+    if ((st = model_args_load(&m, a->model_path, a->sets, a->nsets, &err)) != RB_OK)
+        return cli_fail_lib(st, &err);
+
+    /* Open the output before the work, so that a bad path fails at once. */
+    if (a->output && !(file = atomic_file_open(a->output, why, sizeof why))) {
+        rc = cli_fail("%s", why);
+        goto done;
+    }
+    if ((rc = compute(&m, &r)) != 0)
+        goto done;
+
+    print_header(&m, r.n);
+    print_table(&r, a->all);
+    print_summary(&m, &r);
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        rc = cli_fail("cannot write to standard output: %s", strerror(errno ? errno : EIO));
+        goto done;
+    }
+    if (file) {
+        /* A failed write sets the stream's error flag, which the commit reports. */
+        (void)write_csv(atomic_file_stream(file), &r);
+        rc = atomic_file_commit(file, why, sizeof why);
+        file = NULL;
+        if (rc != 0) {
+            rc = cli_fail("%s", why);
+            goto done;
+        }
+    }
+    rc = r.verdict == RB_UNSTABLE ? CLI_EXIT_UNSTABLE : CLI_EXIT_OK;
+
+done:
+    atomic_file_abort(file);
+    result_free(&r);
+    model_args_release(&m);
+    return rc;
+}
+
+static int run(int argc, char **argv)
+{
+    stability_args a;
+    int rc;
+
+    memset(&a, 0, sizeof a);
+    rc = parse(argc, argv, &a);
+    if (rc < 0)
+        rc = validate(&a);
+    if (rc < 0)
+        rc = stability(&a);
+    free(a.sets);
+    return rc;
+}

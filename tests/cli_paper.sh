@@ -1,0 +1,187 @@
+#!/usr/bin/env bash
+# Tests of `rotbeam paper`: the command line, the files it writes, and the physical facts the
+# study must reproduce (the paper's 4.30 rad/s first frequency; the effective-inertia bound
+# g3 < I_h/I_b ~ 24.7 of NOTES.md, which the paper's g3 = 30 and 25 exceed; PPF alone is never
+# unstable). No number is taken from the tool's own output beyond those facts.
+# Usage: bash tests/cli_paper.sh <path-to-rotbeam> <tests/data dir>
+# Prints one line per failure and a closing "N passed, M failed"; exits 1 on any failure.
+set -u
+
+bin=${1:?usage: cli_paper.sh <rotbeam binary> <tests/data dir>}
+data=${2:-}
+if [ ! -x "$bin" ] || { [ -n "$data" ] && [ ! -d "$data" ]; }; then
+    echo "cli_paper.sh: '$bin' is not an executable or '$data' is not a directory"
+    echo "0 passed, 1 failed"
+    exit 1
+fi
+
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/rotbeam-cli-paper.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
+
+passed=0
+failed=0
+PNG_MAGIC=89504e47
+SPEEDS="0.3 1 3 4.5"
+FIGURES="fig3_speed_0.3.png fig4_speed_1.png fig5_speed_3.png fig6_speed_4.5.png"
+
+# ---- helpers --------------------------------------------------------------------------------
+
+# run ARGS...: runs the tool (stdin from /dev/null, at most 300 s); sets rc, out, err.
+run() {
+    timeout 300 "$bin" "$@" </dev/null >"$tmp/stdout" 2>"$tmp/stderr"
+    rc=$?
+    out=$(cat "$tmp/stdout")
+    err=$(cat "$tmp/stderr")
+}
+
+pass() { passed=$((passed + 1)); }
+fail() {
+    failed=$((failed + 1))
+    echo "FAIL: $1"
+    if [ -n "${2:-}" ]; then echo "      $2"; fi
+}
+
+expect_rc() {
+    if [ "$rc" -eq "$2" ]; then pass; else fail "$1: exit status $rc, expected $2" "stderr: $err"; fi
+}
+expect_eq() {
+    if [ "$2" = "$3" ]; then pass; else fail "$1: got '$2', expected '$3'"; fi
+}
+# expect_in NAME TEXT FIXED-STRING
+expect_in() {
+    if grep -qF -- "$3" <<<"$2"; then pass; else fail "$1: lacks '$3'" "$(head -c 600 <<<"$2")"; fi
+}
+usage_error() {
+    local name=$1 text=$2
+    shift 2
+    run "$@"
+    expect_rc "$name" 2
+    expect_in "$name: stderr" "$err" "$text"
+    expect_eq "$name: stdout" "$out" ""
+}
+magic_of() { head -c 4 "$1" 2>/dev/null | od -An -tx1 | tr -d ' \n'; }
+
+# col FILE NAME: the 1-based index of column NAME in the header of CSV FILE (empty if none).
+col() { head -n 1 "$1" | tr ',' '\n' | grep -nx -- "$2" | cut -d: -f1; }
+
+# summary_field SPEED CASE COLUMN: that cell of summary.csv (empty when there is no such row).
+summary_field() {
+    local c s k
+    c=$(col "$dir/summary.csv" "$3")
+    s=$(col "$dir/summary.csv" speed_rad_s)
+    k=$(col "$dir/summary.csv" case)
+    [ -n "$c" ] && [ -n "$s" ] && [ -n "$k" ] || return 0
+    awk -F, -v c="$c" -v s="$s" -v k="$k" -v speed="$1" -v kase="$2" \
+        'NR > 1 && $s + 0 == speed + 0 && $k == kase { print $c; exit }' "$dir/summary.csv"
+}
+
+# ---- command line -----------------------------------------------------------------------------
+run paper --help
+expect_rc "paper --help" 0
+expect_in "paper --help" "$out" "Usage: rotbeam paper"
+run help
+expect_in "help lists paper" "$out" "paper"
+usage_error "unknown option" "--bogus" paper --bogus
+usage_error "-o without a value" "-o" paper -o
+usage_error "an argument" "extra" paper extra
+usage_error "empty -o" "-o" paper -o ""
+
+# A directory that cannot be made: exit 1, a message naming it.
+printf 'x' >"$tmp/afile"
+run paper -o "$tmp/afile/sub" --quiet
+expect_rc "-o under a file" 1
+expect_in "-o under a file: stderr" "$err" "$tmp/afile"
+
+# ---- the study ----------------------------------------------------------------------------------
+dir="$tmp/out/paper" # made by the tool, parents included
+run paper -o "$dir"
+expect_rc "paper" 0
+
+for f in $FIGURES; do
+    if [ -s "$dir/$f" ] && [ "$(magic_of "$dir/$f")" = "$PNG_MAGIC" ]; then pass; else
+        fail "$f: missing or not a PNG"
+    fi
+done
+for s in $SPEEDS; do
+    if [ -s "$dir/speed_$s.csv" ]; then pass; else fail "speed_$s.csv missing"; fi
+done
+for f in frequencies.csv summary.csv; do
+    if [ -s "$dir/$f" ]; then pass; else fail "$f missing"; fi
+done
+if compgen -G "$dir/*.tmp.*" >/dev/null; then fail "temporary files left: $(compgen -G "$dir/*.tmp.*")"; else pass; fi
+
+# Frequencies: the paper's first clamped frequency at rest is 4.30 rad/s.
+fc=$(col "$dir/frequencies.csv" frequency_rad_s)
+w1=$(awk -F, -v c="${fc:-0}" 'NR > 1 && $1 == "clamped" && $2 + 0 == 0 && $3 == 1 { print $c; exit }' \
+    "$dir/frequencies.csv")
+if [ -n "$w1" ] && awk -v w="$w1" 'BEGIN { exit !(w >= 4.29 && w <= 4.31) }'; then pass; else
+    fail "first clamped frequency at rest is '$w1' rad/s, expected 4.29..4.31 (paper: 4.30)"
+fi
+# 5 modes, clamped and free hub, at rest and the four speeds.
+expect_eq "frequencies.csv rows" "$(tail -n +2 "$dir/frequencies.csv" | grep -c .)" 50
+expect_eq "frequencies.csv hubs" "$(tail -n +2 "$dir/frequencies.csv" | cut -d, -f1 | sort -u | xargs)" \
+    "clamped free"
+
+# Summary: the paper's g3 = 30 (0.3, 1 rad/s) and 25 (3 rad/s) exceed the bound ~24.7, so
+# case 2 is unstable there, and a case 2b exists; g3 = 10 (4.5 rad/s) is below it.
+expect_eq "0.3 rad/s case 2 verdict" "$(summary_field 0.3 2 verdict)" unstable
+expect_eq "0.3 rad/s case 2 diverged" "$(summary_field 0.3 2 max_abs_tip_30_40s_mm)" diverged
+for s in 0.3 1 3; do
+    g3=$(summary_field "$s" 2b mef_g3)
+    if [ -n "$g3" ] && awk -v g="$g3" 'BEGIN { exit !(g > 20 && g < 24.8) }'; then pass; else
+        fail "$s rad/s: case 2b with g3 below the bound ~24.7 expected, got '$g3'"
+    fi
+    v=$(summary_field "$s" 2b verdict)
+    if [ "$v" = stable ] || [ "$v" = marginal ]; then pass; else fail "$s rad/s case 2b verdict '$v'"; fi
+done
+expect_eq "4.5 rad/s: no case 2b (g3 = 10 is below the bound)" "$(summary_field 4.5 2b verdict)" ""
+expect_eq "4.5 rad/s case 2 is not unstable" \
+    "$(v=$(summary_field 4.5 2 verdict); [ "$v" = unstable ] && echo unstable || echo ok)" ok
+for s in $SPEEDS; do
+    v=$(summary_field "$s" 1 verdict)
+    if [ "$v" = stable ] || [ "$v" = marginal ]; then pass; else
+        fail "$s rad/s case 1 (PPF, gain 1 < bound): verdict '$v', expected stable or marginal"
+    fi
+    m=$(summary_field "$s" 1 max_abs_tip_30_40s_mm)
+    # PPF alone cannot grow the 10 mm pluck (a stable/marginal loop, no input).
+    if [ -n "$m" ] && awk -v m="$m" 'BEGIN { exit !(m >= 0 && m <= 10) }'; then pass; else
+        fail "$s rad/s case 1: largest |tip| over 30-40 s '$m' mm, expected within the 10 mm pluck"
+    fi
+done
+
+# The speed files: the columns named in the help; t from 0 to 40 s every 0.01 s for case 1; the
+# tip starts at the 10 mm pluck; the diverged run's cells end before 40 s.
+for s in $SPEEDS; do
+    h=$(head -n 1 "$dir/speed_$s.csv")
+    case $s in
+    4.5) expect_eq "speed_$s.csv header" "$h" "t,tip_case1_mm,tip_case2_mm" ;;
+    *) expect_eq "speed_$s.csv header" "$h" "t,tip_case1_mm,tip_case2_mm,tip_case2b_mm" ;;
+    esac
+    expect_eq "speed_$s.csv rows" "$(tail -n +2 "$dir/speed_$s.csv" | grep -c .)" 4001
+    expect_eq "speed_$s.csv first row" "$(sed -n 2p "$dir/speed_$s.csv" | cut -d, -f1-3)" "0,10,10"
+    expect_eq "speed_$s.csv last t" "$(tail -n 1 "$dir/speed_$s.csv" | cut -d, -f1)" 40
+done
+last2=$(tail -n 1 "$dir/speed_0.3.csv" | cut -d, -f3)
+expect_eq "speed_0.3.csv: diverged case 2 has an empty cell at 40 s" "$last2" ""
+
+# stdout says it plainly.
+expect_in "stdout: unstable" "$out" "UNSTABLE"
+expect_in "stdout: diverged" "$out" "diverged at t ="
+expect_in "stdout: figures" "$out" "$dir/fig3_speed_0.3.png"
+
+# The output does not depend on the number of threads (nor on the schedule).
+run2="$tmp/one"
+OMP_NUM_THREADS=1 timeout 300 "$bin" paper -o "$run2" --quiet </dev/null >"$tmp/stdout1" 2>"$tmp/stderr1"
+rc=$?
+err=$(cat "$tmp/stderr1")
+expect_rc "paper on one thread" 0
+expect_eq "--quiet: stderr" "$err" ""
+for f in summary.csv frequencies.csv speed_0.3.csv speed_1.csv speed_3.csv speed_4.5.csv; do
+    if cmp -s "$dir/$f" "$run2/$f"; then pass; else fail "$f differs between 1 thread and the default"; fi
+done
+if diff <(sed "s|$dir|D|g" "$tmp/stdout") <(sed "s|$run2|D|g" "$tmp/stdout1") >/dev/null; then pass; else
+    fail "stdout differs between 1 thread and the default"
+fi
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
