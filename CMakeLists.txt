@@ -68,6 +68,15 @@ install(TARGETS rotbeam rotbeam_cli
         PUBLIC_HEADER DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_BINARY_DIR}/rotbeam.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
+# ---- fuzzing (libFuzzer; off by default, needs clang; see fuzz/README.md) ------------------
+option(ROTBEAM_FUZZ "Build the libFuzzer targets fuzz_model and fuzz_set (clang only)" OFF)
+if(ROTBEAM_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ROTBEAM_FUZZ=ON needs clang: configure with -DCMAKE_C_COMPILER=clang")
+  endif()
+  add_subdirectory(fuzz)
+endif()
+
 # ---- tests and benchmarks ----------------------------------------------------------------
 if(ROTBEAM_BUILD_TESTS)
   enable_testing()

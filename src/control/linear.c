@@ -114,10 +114,11 @@ int rb_linear_solve_mass(const rb_linear *l, double *Y, int k)
     const int N = l->N;
     double *M = malloc((size_t)N * N * sizeof *M);
     lapack_int *ipiv = malloc((size_t)N * sizeof *ipiv);
-    int info = -1;
+    int info = RB_LINEAR_NOMEM;
     if (M && ipiv) {
         memcpy(M, l->M, (size_t)N * N * sizeof *M);
         info = (int)LAPACKE_dgesv(LAPACK_ROW_MAJOR, N, k, M, N, ipiv, Y, k);
+        if (info == LAPACK_WORK_MEMORY_ERROR || info == LAPACK_TRANSPOSE_MEMORY_ERROR) info = RB_LINEAR_NOMEM;
     }
     free(M);
     free(ipiv);

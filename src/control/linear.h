@@ -23,7 +23,11 @@ typedef struct rb_linear {
 rb_status rb_linear_create(const rb_params *p, const rb_sim_options *o, rb_linear **out, rb_error *err);
 void rb_linear_destroy(rb_linear *l);
 
-/** X = M^{-1} Y for an N x k row-major Y (in place); returns 0 on success. */
+/** rb_linear_solve_mass could not allocate its work space (LAPACKE's LAPACK_WORK_MEMORY_ERROR). */
+#define RB_LINEAR_NOMEM (-1010)
+
+/** X = M^{-1} Y for an N x k row-major Y (in place); returns 0 on success, RB_LINEAR_NOMEM when
+    out of memory, otherwise the (nonzero) LAPACK info (> 0: M is singular). */
 int rb_linear_solve_mass(const rb_linear *l, double *Y, int k);
 
 #endif

@@ -61,14 +61,15 @@ static void name_states(const rb_dyn *d, char (*names)[24])
 {
     const int N = d->N;
     for (int i = 0; i < N; i++) {
-        char *s = names[i];
+        char s[24];
         if (d->has_u && i < d->ov) snprintf(s, 24, "u_%d", i - d->ou + 1);
         else if (i < d->ov + d->nv) {
             const int k = (i - d->ov) / 2 + 1;
             snprintf(s, 24, (i - d->ov) % 2 ? "theta_%d" : "v_%d", k);
         } else if (d->has_hub && i == d->oa) snprintf(s, 24, "alpha");
         else snprintf(s, 24, "eta");
-        snprintf(names[N + i], 24, "d%s/dt", s);
+        memcpy(names[i], s, sizeof s);
+        snprintf(names[N + i], 24, "d%.18s/dt", s);
     }
 }
 
@@ -119,7 +120,12 @@ rb_status rb_plant_linearize(const rb_params *p, const rb_sim_options *o, rb_pla
         R[(size_t)i * W + 2 * N] = i == d->oa ? 1.0 : 0.0;
         R[(size_t)i * W + 2 * N + 1] = i == itp ? 1.0 : 0.0;
     }
-    if (rb_linear_solve_mass(l, R, W) != 0) {
+    const int info = rb_linear_solve_mass(l, R, W);
+    if (info == RB_LINEAR_NOMEM) {
+        st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (plant mass matrix of order %d)", N);
+        goto done;
+    }
+    if (info != 0) {
         st = rb_error_set(err, RB_ERR_LAPACK, "plant mass matrix singular");
         goto done;
     }

@@ -84,7 +84,12 @@ rb_status rb_stability_compute(const rb_params *p, const rb_sim_options *o, rb_s
             MA[(size_t)i * 2 * N + j] = l->A[(size_t)i * N + j];
             MA[(size_t)i * 2 * N + N + j] = l->B[(size_t)i * N + j];
         }
-    if (rb_linear_solve_mass(l, MA, 2 * N) != 0) {
+    const int info = rb_linear_solve_mass(l, MA, 2 * N);
+    if (info == RB_LINEAR_NOMEM) {
+        st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (stability, closed-loop mass matrix of order %d)", N);
+        goto done;
+    }
+    if (info != 0) {
         st = rb_error_set(err, RB_ERR_LAPACK, "the closed-loop mass matrix is singular (a controller gain sits "
                                               "exactly on the effective-inertia bound)");
         goto done;

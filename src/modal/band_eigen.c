@@ -208,6 +208,10 @@ static rb_status subspace_lowest(const rb_band *K, const rb_band *M, int count, 
             warm->X = malloc((size_t)n * p * sizeof *warm->X);
             warm->n = warm->X ? n : 0;
             warm->p = warm->X ? p : 0;
+            if (!warm->X) { /* a cold start next time would give other round-off: fail instead */
+                st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (subspace warm start, order %d)", n);
+                goto done;
+            }
         }
         if (warm->X) memcpy(warm->X, X, (size_t)n * p * sizeof *X);
     }

@@ -60,7 +60,7 @@ static int by_mac_desc(const void *a, const void *b)
 /* Assigns branch numbers of the current modes from the previous ones. */
 static void track(const rb_modal *m, int nt, int size, const double complex *prev, const int *prev_branch,
                   const double complex *cur, int *branch, double *mac, int *ambiguous, int *next_branch,
-                  pair *pairs, double *macs, double complex *wcur, double *norms)
+                  pair *pairs, double *macs, double complex *wcur, double *norms, int *used_prev)
 {
     /* MAC_ij = |a_i^H W b_j|^2 / (a_i^H W a_i)(b_j^H W b_j), with W b_j formed once */
     for (int j = 0; j < nt; j++) {
@@ -81,9 +81,9 @@ static void track(const rb_modal *m, int nt, int size, const double complex *pre
             pairs[np++] = (pair){v, i, j};
         }
     qsort(pairs, (size_t)np, sizeof *pairs, by_mac_desc);
-    int *used_prev = calloc((size_t)nt, sizeof *used_prev);
+    for (int i = 0; i < nt; i++) used_prev[i] = 0;
     for (int j = 0; j < nt; j++) branch[j] = 0;
-    for (int k = 0; k < np && used_prev; k++) {
+    for (int k = 0; k < np; k++) {
         const pair *q = &pairs[k];
         if (used_prev[q->prev] || branch[q->cur]) continue;
         used_prev[q->prev] = 1;
@@ -94,7 +94,6 @@ static void track(const rb_modal *m, int nt, int size, const double complex *pre
             if (i != q->prev && macs[i * nt + q->cur] > RB_MAC_RIVAL) amb = 1;
         ambiguous[q->cur] = amb;
     }
-    free(used_prev);
     for (int j = 0; j < nt; j++)
         if (!branch[j]) { /* new branch (entered from above the window) */
             branch[j] = (*next_branch)++;
@@ -130,9 +129,10 @@ rb_status rb_campbell_compute(const rb_params *p, const rb_modal_options *o, con
     pair *pairs = malloc((size_t)nt * nt * sizeof *pairs);
     double complex *wcur = malloc((size_t)(nt + 1) * size * sizeof *wcur);
     double *norms = malloc((size_t)2 * nt * sizeof *norms);
+    int *used_prev = malloc((size_t)nt * sizeof *used_prev); /* work array of track() */
     if (c) c->pt = malloc((size_t)nspeeds * count * sizeof *c->pt);
     if (!c || !c->pt || !sh[0] || !sh[1] || !br[0] || !br[1] || !omega || !axial || !mac || !macs ||
-        !amb || !pairs || !wcur || !norms) {
+        !amb || !pairs || !wcur || !norms || !used_prev) {
         st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (Campbell diagram, %d speeds)", nspeeds);
         goto done;
     }
@@ -151,7 +151,7 @@ rb_status rb_campbell_compute(const rb_params *p, const rb_modal_options *o, con
             }
         } else {
             track(m, nt, size, sh[prv], br[prv], sh[cur], br[cur], mac, amb, &next_branch, pairs, macs, wcur,
-                  norms);
+                  norms, used_prev);
         }
         for (int j = 0; j < count; j++) {
             rb_mode_point *q = &c->pt[(size_t)is * count + j];
@@ -182,6 +182,7 @@ done:
     free(pairs);
     free(wcur);
     free(norms);
+    free(used_prev);
     rb_modal_destroy(m);
     if (st != RB_OK) {
         rb_campbell_destroy(c);

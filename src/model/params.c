@@ -42,6 +42,17 @@ rb_status rb_params_check(const rb_params *p, rb_error *err)
         if (s != RB_OK)
             return s;
     }
+    /* each value in range can still make the derived quantities overflow or underflow */
+    const rb_beam_params *b = &p->beam;
+    const double rhoA = b->density * b->area, EA = b->youngs_modulus * b->area,
+                 EI = b->youngs_modulus * b->second_moment, T = rb_params_time_scale(p),
+                 R = p->hub.radius, Ib = rhoA * (pow(R + b->length, 3) - pow(R, 3)) / 3;
+    if (!(rhoA > 0 && isfinite(rhoA) && EA > 0 && isfinite(EA) && EI > 0 && isfinite(EI) && T > 0 &&
+          isfinite(T) && isfinite(Ib) && isfinite(p->hub.inertia + Ib)))
+        return rb_error_set(err, RB_ERR_RANGE,
+                            "the beam parameters give rho A = %g kg/m, EA = %g N, EI = %g N m^2, "
+                            "sqrt(rho A L^4 / EI) = %g s, I_b = %g kg m^2: accepted finite and > 0",
+                            rhoA, EA, EI, T, Ib);
     rb_error_clear(err);
     return RB_OK;
 }
