@@ -19,6 +19,15 @@ foreach(src ${ROTBEAM_TEST_SOURCES})
   set_tests_properties(${name} PROPERTIES TIMEOUT 600)
 endforeach()
 
+# Allocation-failure injection: malloc & co of the test and of the static librotbeam.a are
+# wrapped by alloc_inject.c (allocations inside the shared libraries are not).
+target_sources(test_alloc_failure PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/alloc_inject.c)
+target_link_options(test_alloc_failure PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free)
+get_target_property(ROTBEAM_LIB_TYPE rotbeam TYPE)
+if(NOT ROTBEAM_LIB_TYPE STREQUAL "STATIC_LIBRARY") # a shared librotbeam is not wrapped: skip
+  target_compile_definitions(test_alloc_failure PRIVATE ROTBEAM_ALLOC_NOT_WRAPPED)
+endif()
+
 # Shell-driven tests of the command-line tool (bad input, output files, plots).
 file(GLOB ROTBEAM_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.sh)
 foreach(script ${ROTBEAM_CLI_TESTS})
@@ -26,3 +35,12 @@ foreach(script ${ROTBEAM_CLI_TESTS})
   add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:rotbeam_cli> ${CMAKE_CURRENT_SOURCE_DIR}/data)
   set_tests_properties(${name} PROPERTIES TIMEOUT 600)
 endforeach()
+
+# Valgrind memcheck runs of representative CLI commands (skip themselves when valgrind is not
+# installed). Not in a sanitizer build: valgrind cannot run ASan-instrumented programs.
+option(ROTBEAM_VALGRIND_TESTS "Register the valgrind memcheck test of the CLI (tests/valgrind_cli.sh)" ON)
+if(ROTBEAM_VALGRIND_TESTS AND NOT "${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${CMAKE_BUILD_TYPE}} ${CMAKE_EXE_LINKER_FLAGS}" MATCHES "-fsanitize=")
+  add_test(NAME valgrind_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/valgrind_cli.sh
+           $<TARGET_FILE:rotbeam_cli> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  set_tests_properties(valgrind_cli PROPERTIES TIMEOUT 1500)
+endif()
