@@ -4,9 +4,9 @@
  *  1. rotbeam at n = 8, 16, 64, 256, 1024 elements: wall time, steps, Jacobians, cost per step
  *     and per step and element (linear growth means the last column stays flat);
  *  2. side by side at n = 16: the dense NumPy/SciPy implementation (bench/scipy_reference.py,
- *     solve_ivp Radau with a dense analytic Jacobian, Debian's python3-scipy) against rotbeam,
- *     both compared with a tight-tolerance rotbeam reference (rtol 1e-10) so the ratio is quoted
- *     at equal (or better) accuracy.
+ *     solve_ivp Radau with a dense analytic Jacobian, Debian's python3-scipy) against rotbeam, as
+ *     a work-precision table: both against a tight SciPy reference (rtol 1e-10), and for each
+ *     SciPy tolerance the fastest rotbeam run that is at least as accurate.
  * Usage: bench_sim [--quick] [--python /usr/bin/python3] [--script bench/scipy_reference.py]
  */
 #include <cblas.h>
@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "rotbeam.h"
 
@@ -91,6 +92,41 @@ static double max_diff(const series *a, const series *b)
     return m;
 }
 
+/* runs the SciPy reference and reads its CSV; returns 0 on success */
+static int python_run(const char *python, const char *script, double rtol, double atol, series *sr, double *wall)
+{
+    char cmd[1024], out[] = "/tmp/rotbeam_bench_py_XXXXXX";
+    const int fd = mkstemp(out);
+    if (fd < 0) return 1;
+    close(fd);
+    snprintf(cmd, sizeof cmd, "OPENBLAS_NUM_THREADS=1 %s %s --elements 16 --duration 20 --rtol %g --atol %g --out %s",
+             python, script, rtol, atol, out);
+    FILE *pp = popen(cmd, "r");
+    char line[1024] = "";
+    if (!pp) return 1;
+    if (!fgets(line, sizeof line, pp)) line[0] = 0;
+    const int rc = pclose(pp);
+    const char *ws = strstr(line, "wall_s=");
+    if (rc != 0 || !ws) {
+        unlink(out);
+        return 1;
+    }
+    *wall = atof(ws + 7);
+    sr->n = 0;
+    FILE *f = fopen(out, "r");
+    if (f) {
+        char buf[256];
+        if (fgets(buf, sizeof buf, f)) /* header */
+            while (fgets(buf, sizeof buf, f) && sr->n < 256) {
+                double t, tip, ax;
+                if (sscanf(buf, "%lf,%lf,%lf", &t, &tip, &ax) == 3) sr->tip[sr->n++] = tip;
+            }
+        fclose(f);
+    }
+    unlink(out);
+    return sr->n < 2;
+}
+
 int main(int argc, char **argv)
 {
     int quick = 0;
@@ -114,47 +150,42 @@ int main(int argc, char **argv)
         fflush(stdout);
     }
 
-    /* side by side at n = 16 */
-    series ref, rb6, rb7, py;
-    double wref, w6, w7, wpy = NAN;
-    rb_sim_stats st;
-    if (run(16, 1e-10, 1e-13, &ref, &wref, &st)) return 1;
-    if (run(16, 1e-6, 1e-9, &rb6, &w6, &st)) return 1;
-    if (run(16, 1e-7, 1e-10, &rb7, &w7, &st)) return 1;
-    char cmd[1024];
-    snprintf(cmd, sizeof cmd, "%s %s --elements 16 --duration 20 --rtol 1e-6 --atol 1e-9 --out /tmp/rotbeam_bench_py.csv",
-             python, script);
-    FILE *pp = popen(cmd, "r");
-    char line[1024] = "";
-    if (pp) {
-        if (!fgets(line, sizeof line, pp)) line[0] = 0;
-        pclose(pp);
-    }
-    const char *ws = strstr(line, "wall_s=");
-    if (ws) wpy = atof(ws + 7);
-    py.n = 0;
-    FILE *f = fopen("/tmp/rotbeam_bench_py.csv", "r");
-    if (f) {
-        char buf[256];
-        if (fgets(buf, sizeof buf, f)) /* header */
-            while (fgets(buf, sizeof buf, f) && py.n < 256) {
-                double t, tip, ax;
-                if (sscanf(buf, "%lf,%lf,%lf", &t, &tip, &ax) == 3) py.tip[py.n++] = tip;
-            }
-        fclose(f);
-    }
-    if (!isfinite(wpy) || py.n < 2) {
-        printf("SciPy comparison skipped: could not run '%s'\n", cmd);
+    /* side by side at n = 16: work-precision of both, against a tight SciPy reference (Radau at
+       rtol 1e-10: it agrees with an explicit DOP853 run at 1e-12 to 5e-12 m) */
+    series ref;
+    double wref = 0;
+    if (python_run(python, script, 1e-10, 1e-13, &ref, &wref)) {
+        printf("SciPy comparison skipped: could not run %s %s\n", python, script);
         return 0;
     }
-    const double e6 = max_diff(&rb6, &ref), e7 = max_diff(&rb7, &ref), epy = max_diff(&py, &ref);
-    printf("\nn = 16, max |tip deflection error| over 0..20 s against rotbeam at rtol 1e-10:\n");
-    printf("  %-34s %10.4f s   error %.2e m\n", "rotbeam, rtol 1e-6", w6, e6);
-    printf("  %-34s %10.4f s   error %.2e m\n", "rotbeam, rtol 1e-7", w7, e7);
-    printf("  %-34s %10.4f s   error %.2e m\n", "SciPy solve_ivp Radau, rtol 1e-6", wpy, epy);
-    const double wrb = e6 <= epy ? w6 : w7;
-    const double erb = e6 <= epy ? e6 : e7;
-    printf("ratio at equal or better accuracy (rotbeam error %.2e <= SciPy %.2e: %s): %.0fx\n", erb, epy,
-           erb <= epy ? "yes" : "no", wpy / wrb);
+    printf("\nn = 16, work-precision: max |tip deflection error| over 0..20 s (every 0.1 s) against\n"
+           "SciPy Radau at rtol 1e-10 (its own time %.2f s)\n", wref);
+    printf("  %-30s %10s %12s\n", "run", "wall_s", "error_m");
+    const double rtols[5] = {1e-5, 1e-6, 1e-7, 1e-8, 1e-9};
+    double rb_w[5], rb_e[5];
+    for (int i = 0; i < 5; i++) {
+        series sr;
+        rb_sim_stats st;
+        if (run(16, rtols[i], rtols[i] * 1e-3, &sr, &rb_w[i], &st)) return 1;
+        rb_e[i] = max_diff(&sr, &ref);
+        printf("  rotbeam IDA/BDF2 rtol %-8.0e %10.4f %12.2e\n", rtols[i], rb_w[i], rb_e[i]);
+    }
+    const double ptols[4] = {1e-3, 1e-4, 1e-5, 1e-6};
+    for (int i = 0; i < 4; i++) {
+        series sp;
+        double wp;
+        if (python_run(python, script, ptols[i], ptols[i] * 1e-3, &sp, &wp)) return 1;
+        const double ep = max_diff(&sp, &ref);
+        /* the fastest rotbeam run at least as accurate */
+        int best = -1;
+        for (int k = 0; k < 5; k++)
+            if (rb_e[k] <= ep && (best < 0 || rb_w[k] < rb_w[best])) best = k;
+        if (best >= 0)
+            printf("  SciPy Radau rtol %-13.0e %10.4f %12.2e   rotbeam at equal accuracy: %.4f s, ratio %.1fx\n",
+                   ptols[i], wp, ep, rb_w[best], wp / rb_w[best]);
+        else
+            printf("  SciPy Radau rtol %-13.0e %10.4f %12.2e   rotbeam: no tested rtol reaches this accuracy\n",
+                   ptols[i], wp, ep);
+    }
     return 0;
 }

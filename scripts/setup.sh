@@ -10,7 +10,9 @@ PKGS=(build-essential cmake pkgconf
       libsundials-dev
       libinih-dev
       libcmocka-dev
-      libplplot-dev plplot-driver-cairo)
+      libplplot-dev plplot-driver-cairo
+      valgrind                        # tests/valgrind_cli.sh (memcheck runs of the CLI)
+      clang-14 libclang-rt-14-dev)   # fuzz/ (libFuzzer runtime): tests/fuzz_smoke.sh
 
 missing=()
 for p in "${PKGS[@]}"; do

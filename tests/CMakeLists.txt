@@ -44,3 +44,12 @@ if(ROTBEAM_VALGRIND_TESTS AND NOT "${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${CMAKE_BUIL
            $<TARGET_FILE:rotbeam_cli> ${CMAKE_CURRENT_SOURCE_DIR}/data)
   set_tests_properties(valgrind_cli PROPERTIES TIMEOUT 1500)
 endif()
+
+# libFuzzer smoke run of the model-file and --set/argument fuzzers, 30 s each (skips itself when
+# clang's libFuzzer runtime is missing; scripts/setup.sh installs it). Not in a sanitizer build:
+# the fuzzers build their own instrumented copy of the library.
+if(NOT "${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${CMAKE_BUILD_TYPE}} ${CMAKE_EXE_LINKER_FLAGS}" MATCHES "-fsanitize=")
+  add_test(NAME fuzz_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_smoke.sh 30)
+  set_tests_properties(fuzz_smoke PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE
+                       ENVIRONMENT "ROTBEAM_FUZZ_BUILD_DIR=${PROJECT_BINARY_DIR}/fuzz-build")
+endif()
