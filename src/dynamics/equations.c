@@ -17,12 +17,6 @@
 
 #include "dynamics/dynamics.h"
 
-static double dot(const double *x, const double *y, int n)
-{
-    double s = 0.0;
-    for (int i = 0; i < n; i++) s += x[i] * y[i];
-    return s;
-}
 
 void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
                      double *r, double *hub_load)
@@ -53,9 +47,9 @@ void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w
     }
     rb_band_matvec(d->D, v, t1); /* (Mv - Kg) v */
     for (int i = 0; i < nv; i++) rv[i] -= b * b * t1[i];
-    double m_a = fe->Ib + dot(v, t1, nv);
-    double mdot = 2.0 * dot(vd, t1, nv);
-    double load = dot(fe->Cv, va, nv);
+    double m_a = fe->Ib + rb_vec_dot(v, t1, nv);
+    double mdot = 2.0 * rb_vec_dot(vd, t1, nv);
+    double load = rb_vec_dot(fe->Cv, va, nv);
 
     if (d->has_u) {
         const double *u = q + d->ou, *ud = w + d->ou, *ua = a + d->ou;
@@ -65,25 +59,25 @@ void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w
         rb_band_matvec(fe->Ku, u, t1);
         rb_band_matvec(fe->Mu, u, t2);
         for (int i = 0; i < nu; i++) ru[i] += t1[i] - b * b * t2[i] - b * b * fe->Ku2[i];
-        m_a += dot(u, t2, nu) + 2.0 * dot(fe->Ku2, u, nu);
+        m_a += rb_vec_dot(u, t2, nu) + 2.0 * rb_vec_dot(fe->Ku2, u, nu);
         if (ra != 0.0 || rk != 0.0) {
             double *t3 = d->w3, *t4 = d->w4;
             rb_band_matvec(fe->Mu, ud, t3);
             rb_band_matvec(fe->Ku, ud, t4);
             for (int i = 0; i < nu; i++) ru[i] += ra * t3[i] + rk * t4[i];
         }
-        mdot += 2.0 * dot(ud, t2, nu) + 2.0 * dot(fe->Ku2, ud, nu);
+        mdot += 2.0 * rb_vec_dot(ud, t2, nu) + 2.0 * rb_vec_dot(fe->Ku2, ud, nu);
         rb_fe_cuv_apply(fe, vd, t1); /* C_uv v' */
         for (int i = 0; i < nu; i++) ru[i] -= 2.0 * b * t1[i];
         rb_fe_cuv_apply(fe, v, t1); /* C_uv v */
         for (int i = 0; i < nu; i++) ru[i] -= g * t1[i];
-        load -= dot(ua, t1, nu);
+        load -= rb_vec_dot(ua, t1, nu);
         /* coupling into the transverse rows */
         rb_fe_cvu_apply(fe, ud, t2); /* C_vu u' */
         for (int i = 0; i < nv; i++) rv[i] += 2.0 * b * t2[i];
         rb_fe_cvu_apply(fe, u, t2); /* C_vu u */
         for (int i = 0; i < nv; i++) rv[i] += g * t2[i];
-        load += dot(va, t2, nv);
+        load += rb_vec_dot(va, t2, nv);
     }
     load += (fe->Ih + m_a) * g + mdot * b;
     if (d->has_hub) r[d->oa] = load - rb_dyn_hub_torque(d, t, q, w, a);
@@ -101,26 +95,26 @@ void rb_dyn_energy(const rb_dyn *d, double t, const double *q, const double *w, 
     const double *v = q + d->ov, *vd = w + d->ov;
     double *t1 = d->w1;
     rb_band_matvec(d->D, v, t1);
-    double m_a = fe->Ib + dot(v, t1, nv);
+    double m_a = fe->Ib + rb_vec_dot(v, t1, nv);
     rb_band_matvec(fe->Mv, vd, t1);
-    double T2 = 0.5 * dot(vd, t1, nv);
-    double link = dot(fe->Cv, vd, nv); /* angular momentum of the relative motion */
+    double T2 = 0.5 * rb_vec_dot(vd, t1, nv);
+    double link = rb_vec_dot(fe->Cv, vd, nv); /* angular momentum of the relative motion */
     rb_band_matvec(fe->Kv, v, t1);
-    double V = 0.5 * dot(v, t1, nv);
+    double V = 0.5 * rb_vec_dot(v, t1, nv);
     if (d->has_u) {
         const double *u = q + d->ou, *ud = w + d->ou;
         rb_band_matvec(fe->Mu, u, t1);
-        m_a += dot(u, t1, nu) + 2.0 * dot(fe->Ku2, u, nu);
+        m_a += rb_vec_dot(u, t1, nu) + 2.0 * rb_vec_dot(fe->Ku2, u, nu);
         rb_band_matvec(fe->Mu, ud, t1);
-        T2 += 0.5 * dot(ud, t1, nu);
+        T2 += 0.5 * rb_vec_dot(ud, t1, nu);
         rb_band_matvec(fe->Ku, u, t1);
-        V += 0.5 * dot(u, t1, nu);
+        V += 0.5 * rb_vec_dot(u, t1, nu);
         rb_fe_cuv_apply(fe, v, t1);
-        link -= dot(ud, t1, nu);
+        link -= rb_vec_dot(ud, t1, nu);
         /* + v'^T C_vu u written as u^T C_uv v' */
         double *t2 = d->w2;
         rb_fe_cuv_apply(fe, vd, t2);
-        link += dot(u, t2, nu);
+        link += rb_vec_dot(u, t2, nu);
     }
     const double H = (fe->Ih + m_a) * b + link;
     if (momentum) *momentum = H;

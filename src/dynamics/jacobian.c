@@ -16,12 +16,6 @@
 
 #include "dynamics/dynamics.h"
 
-static double dot(const double *x, const double *y, int n)
-{
-    double s = 0.0;
-    for (int i = 0; i < n; i++) s += x[i] * y[i];
-    return s;
-}
 
 /* S(beam block, q offset off) += c1*A + c2*B for symmetric bands A, B of the same shape */
 static void add_sym(const rb_dyn *d, rb_bordered *S, int off, double c1, const rb_band *A, double c2,
@@ -99,7 +93,7 @@ void rb_dyn_partials(const rb_dyn *d, double t, const double *q, const double *w
     double *Dv = d->w1, *Dvd = d->w2, *t3 = d->w3, *t4 = d->w4;
     rb_band_matvec(d->D, v, Dv);
     rb_band_matvec(d->D, vd, Dvd);
-    double m_a = fe->Ib + dot(v, Dv, nv), mdot = 2.0 * dot(vd, Dv, nv);
+    double m_a = fe->Ib + rb_vec_dot(v, Dv, nv), mdot = 2.0 * rb_vec_dot(vd, Dv, nv);
     /* C_vu u' and C_vu u (zero without the axial field) */
     if (d->has_u) {
         rb_fe_cvu_apply(fe, w + d->ou, t3);
@@ -122,8 +116,8 @@ void rb_dyn_partials(const rb_dyn *d, double t, const double *q, const double *w
         double *Mu_u = d->w1, *Mu_ud = d->w2; /* reuse: transverse work is done */
         rb_band_matvec(fe->Mu, u, Mu_u);
         rb_band_matvec(fe->Mu, ud, Mu_ud);
-        m_a += dot(u, Mu_u, nu) + 2.0 * dot(fe->Ku2, u, nu);
-        mdot += 2.0 * dot(ud, Mu_u, nu) + 2.0 * dot(fe->Ku2, ud, nu);
+        m_a += rb_vec_dot(u, Mu_u, nu) + 2.0 * rb_vec_dot(fe->Ku2, u, nu);
+        mdot += 2.0 * rb_vec_dot(ud, Mu_u, nu) + 2.0 * rb_vec_dot(fe->Ku2, ud, nu);
         double *Cv_v = d->w3, *Cv_vd = d->w4;
         rb_fe_cuv_apply(fe, v, Cv_v);
         rb_fe_cuv_apply(fe, vd, Cv_vd);

@@ -28,6 +28,14 @@ void rb_band_add(rb_band *b, int i, int j, double v);
 void rb_band_combine(rb_band *dst, double a, const rb_band *A, double b, const rb_band *B);
 /** y = A x. */
 void rb_band_matvec(const rb_band *b, const double *x, double *y);
+/** x^T y for plain vectors. */
+static inline double rb_vec_dot(const double *x, const double *y, int n)
+{
+    double s = 0.0;
+    for (int i = 0; i < n; i++) s += x[i] * y[i];
+    return s;
+}
+
 /** x^T A y. */
 double rb_band_dot(const rb_band *b, const double *x, const double *y);
 

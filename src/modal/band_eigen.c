@@ -15,6 +15,16 @@
 #include "core/error.h"
 #include "modal/modal_internal.h"
 
+/* sign convention of the mode shapes: the entry of largest magnitude is positive */
+static void fix_sign(double *x, int n)
+{
+    int imax = 0;
+    for (int i = 1; i < n; i++)
+        if (fabs(x[i]) > fabs(x[imax])) imax = i;
+    if (x[imax] < 0)
+        for (int i = 0; i < n; i++) x[i] = -x[i];
+}
+
 static void m_orthonormalise(const rb_band *M, double *x, const double *prev, int nprev, double *tmp)
 {
     const int n = M->n;
@@ -64,12 +74,7 @@ static rb_status inverse_iteration(const rb_band *K, const rb_band *M, double la
         for (int i = 0; i < n; i++) x[i] /= big;
     }
     m_orthonormalise(M, x, cluster, ncluster, tmp);
-    /* sign convention: the largest displacement entry is positive */
-    int imax = 0;
-    for (int i = 1; i < n; i++)
-        if (fabs(x[i]) > fabs(x[imax])) imax = i;
-    if (x[imax] < 0)
-        for (int i = 0; i < n; i++) x[i] = -x[i];
+    fix_sign(x, n);
     return RB_OK;
 }
 
@@ -112,11 +117,7 @@ static rb_status refine_pairs(const rb_band *K, const rb_band *M, int count, dou
             memcpy(x, y, (size_t)n * sizeof *x);
             m_orthonormalise(M, x, vecs + (size_t)c0 * n, k - c0, tmp);
         }
-        int imax = 0;
-        for (int i = 1; i < n; i++)
-            if (fabs(x[i]) > fabs(x[imax])) imax = i;
-        if (x[imax] < 0)
-            for (int i = 0; i < n; i++) x[i] = -x[i];
+        fix_sign(x, n);
     }
 done:
     if (vecs != vecs_out) free(vecs);
@@ -217,14 +218,7 @@ static rb_status subspace_lowest(const rb_band *K, const rb_band *M, int count, 
     }
     if (vecs_out) {
         memcpy(vecs_out, X, (size_t)count * n * sizeof *X);
-        for (int k = 0; k < count; k++) {
-            double *x = vecs_out + (size_t)k * n;
-            int imax = 0;
-            for (int i = 1; i < n; i++)
-                if (fabs(x[i]) > fabs(x[imax])) imax = i;
-            if (x[imax] < 0)
-                for (int i = 0; i < n; i++) x[i] = -x[i];
-        }
+        for (int k = 0; k < count; k++) fix_sign(vecs_out + (size_t)k * n, n);
     }
 done:
     rb_band_destroy(C);
