@@ -44,6 +44,7 @@ extern const cli_command cli_cmd_simulate;
 extern const cli_command cli_cmd_stability;
 extern const cli_command cli_cmd_linearize;
 extern const cli_command cli_cmd_paper;
+extern const cli_command cli_cmd_sweep;
 extern const cli_command cli_cmd_keys;
 extern const cli_command cli_cmd_version;
 

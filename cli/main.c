@@ -15,6 +15,7 @@ static const cli_command *const commands[] = {
     &cli_cmd_stability,
     &cli_cmd_linearize,
     &cli_cmd_paper,
+    &cli_cmd_sweep,
     &cli_cmd_keys,
     &cli_cmd_version,
 };
