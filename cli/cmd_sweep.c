@@ -4,6 +4,10 @@
  * chosen metrics (natural frequencies, stability verdict and least damping, simulation peaks)
  * give one CSV row per case, in grid order. A failing case gives a row with its error message.
  *
+ * With --sample N the cases are instead N random draws of the varied keys (a Latin hypercube or
+ * plain Monte Carlo), all generated up front from the seed in the main thread, so that the rows
+ * depend on the seed only (not on the machine or on --threads).
+ *
  * The cases run in parallel (OpenMP). Finished rows wait in a bounded window and are written in
  * grid order as soon as every earlier case is done, so memory does not grow with the grid.
  */
@@ -27,12 +31,15 @@
 #define MAX_OMEGA 20           /* omega1 .. omega20 */
 #define MAX_VALUES ARGS_MAX_SPEEDS /* values one --vary list may produce */
 #define MAX_CASES 100000000L   /* cases of the whole grid */
+#define MAX_SAMPLES 10000000L  /* --sample N */
 #define MAX_THREADS 4096
 #define WINDOW_PER_THREAD 64   /* finished rows that may wait for an earlier case, per thread */
 #define LATE_FRACTION 0.75     /* tip_max_late: over the last 25 % of output.duration */
 
 static const char usage[] =
     "Usage: rotbeam sweep [MODEL.ini] --vary KEY=LIST [--vary ...] --metrics LIST [options]\n"
+    "       rotbeam sweep [MODEL.ini] --sample N [--seed S] [--design lhs|mc]\n"
+    "           --vary KEY=DIST [--vary ...] --metrics LIST [options]\n"
     "\n"
     "A parameter study: every combination of the --vary values (the full grid; the\n"
     "last --vary key varies fastest) is one case, the model of MODEL.ini and the\n"
@@ -47,6 +54,17 @@ static const char usage[] =
     "                     the stop included (0:2:30; step may be negative), or a mix;\n"
     "                     for boolean, choice and path keys a comma list of words\n"
     "                     (model.type=simplified,full). Repeatable (one per key)\n"
+    "  --sample N         instead of the grid, N random cases (1..10000000); every\n"
+    "                     --vary is then KEY=DIST for a real-valued key, DIST one of\n"
+    "                       uniform(A,B)      A < B, values in [A, B)\n"
+    "                       normal(MU,SIGMA)  SIGMA > 0\n"
+    "                     (distributions on integer, boolean, choice or path keys are\n"
+    "                     refused)\n"
+    "  --seed S           the random seed, an integer 0..18446744073709551615\n"
+    "                     (default 1); the same seed gives the same cases everywhere\n"
+    "  --design lhs|mc    lhs (default): a Latin hypercube, each key's N values one\n"
+    "                     in each of N equally probable strata, the strata in\n"
+    "                     random order per key; mc: independent draws\n"
     "  --metrics LIST     comma list of:\n"
     "                       omega1 .. omega20  clamped in-plane natural frequencies of\n"
     "                                     the simplified model at motion.speed [rad/s]\n"
@@ -65,7 +83,8 @@ static const char usage[] =
     "  --threads N        cases computed at the same time, 1..4096 (default: all cores)\n"
     "  -h, --help         show this help\n"
     "\n"
-    "CSV columns: case (from 1, in grid order), the varied keys, the metrics in the\n"
+    "CSV columns: case (from 1, in grid or sample order), the varied keys (the drawn\n"
+    "values with --sample), the metrics in the\n"
     "order given, and error (empty, or the case's one-line error message; the\n"
     "metrics it could not compute are then empty). The rows do not depend on\n"
     "--threads.\n"
@@ -75,6 +94,8 @@ static const char usage[] =
     "\n"
     "Examples:\n"
     "  rotbeam sweep --vary motion.speed=0:0.5:4.5 --metrics omega1,omega2,omega3\n"
+    "  rotbeam sweep --sample 200 --seed 7 --vary 'beam.length=uniform(0.9,1.1)' \\\n"
+    "      --vary 'motion.speed=normal(1,0.1)' --metrics omega1\n"
     "  rotbeam sweep --set model.type=simplified --set motion.speed=0.3 \\\n"
     "      --set ppf.enabled=true --set mef.enabled=true --set mef.g1=90 \\\n"
     "      --set mef.g2=30 --vary mef.g3=0:5:40 --metrics verdict,least_damping\n";
@@ -107,7 +128,13 @@ typedef struct vary {
     int n;
     char **values;    /* the value as assigned ("%.17g" for numbers) */
     char **columns;   /* the value as written in the CSV (csv_double for numbers) */
+    /* --sample: the distribution and the n drawn values (values and columns stay NULL) */
+    int dist;         /* DIST_UNIFORM or DIST_NORMAL */
+    double p1, p2;    /* a, b or mu, sigma */
+    double *draws;
 } vary;
+
+enum { DIST_UNIFORM = 1, DIST_NORMAL = 2 };
 
 typedef struct sweep_args {
     const char *model_path;
@@ -118,7 +145,11 @@ typedef struct sweep_args {
     const char *metrics_text;
     const char *output; /* NULL or "-": stdout */
     const char *threads_text;
+    const char *sample_text, *seed_text, *design_text;
     /* validated */
+    long nsample; /* 0: the grid */
+    uint64_t seed;
+    int design_mc; /* 0: lhs, 1: mc */
     vary *vary;
     metric *metrics;
     int nmetrics;
@@ -169,6 +200,8 @@ static int parse(int argc, char **argv, sweep_args *a)
             } table[] = {
                 {"--metrics", &a->metrics_text}, {"-o", &a->output},
                 {"--output", &a->output},        {"--threads", &a->threads_text},
+                {"--sample", &a->sample_text},   {"--seed", &a->seed_text},
+                {"--design", &a->design_text},
             };
             for (size_t k = 0; k < sizeof table / sizeof table[0] && !m; k++)
                 if ((m = args_match(argc, argv, &i, table[k].name, &value)) != 0)
@@ -391,6 +424,243 @@ static int parse_metrics(sweep_args *a)
     return -1;
 }
 
+/* ---- sampling ------------------------------------------------------------------------------ */
+
+/* splitmix64: one step of the seeding sequence. */
+static uint64_t splitmix64(uint64_t *state)
+{
+    uint64_t z = (*state += UINT64_C(0x9E3779B97F4A7C15));
+    z = (z ^ (z >> 30)) * UINT64_C(0xBF58476D1CE4E5B9);
+    z = (z ^ (z >> 27)) * UINT64_C(0x94D049BB133111EB);
+    return z ^ (z >> 31);
+}
+
+/* xoshiro256**: the generator of one key's draws (no global state). */
+typedef struct rng {
+    uint64_t s[4];
+} rng;
+
+static uint64_t rotl64(uint64_t x, int k)
+{
+    return (x << k) | (x >> (64 - k));
+}
+
+static uint64_t rng_next(rng *g)
+{
+    uint64_t *s = g->s, result = rotl64(s[1] * 5, 7) * 9, t = s[1] << 17;
+    s[2] ^= s[0];
+    s[3] ^= s[1];
+    s[1] ^= s[2];
+    s[0] ^= s[3];
+    s[2] ^= t;
+    s[3] = rotl64(s[3], 45);
+    return result;
+}
+
+/* The generator of varied key k (0, 1, ...) for seed: independent streams per key. */
+static void rng_seed(rng *g, uint64_t seed, int k)
+{
+    uint64_t sm = seed ^ (UINT64_C(0xD1B54A32D192ED03) * (uint64_t)(k + 1));
+    for (int i = 0; i < 4; i++)
+        g->s[i] = splitmix64(&sm);
+}
+
+/* A uniform double in the open interval (0, 1): 53 random bits, centred in their cell. */
+static double rng_open01(rng *g)
+{
+    return ((double)(rng_next(g) >> 11) + 0.5) * 0x1.0p-53;
+}
+
+/* A uniform integer in [0, n) without modulo bias (n >= 1). */
+static uint64_t rng_below(rng *g, uint64_t n)
+{
+    uint64_t limit = UINT64_MAX - UINT64_MAX % n, x;
+    do
+        x = rng_next(g);
+    while (x >= limit);
+    return x % n;
+}
+
+/* Phi^-1(p) for 0 < p <= 0.5: Acklam's rational approximation (relative error about 1e-9),
+ * refined by one Halley step on Phi(x) - p with erfc (then about 1e-15). */
+static double inv_phi_lower(double p)
+{
+    static const double a[6] = {-3.969683028665376e+01, 2.209460984245205e+02,
+                                -2.759285104469687e+02, 1.383577518672690e+02,
+                                -3.066479806614716e+01, 2.506628277459239e+00};
+    static const double b[5] = {-5.447609879822406e+01, 1.615858368580409e+02,
+                                -1.556989798598866e+02, 6.680131188771972e+01,
+                                -1.328068155288572e+01};
+    static const double c[6] = {-7.784894002430293e-03, -3.223964580411365e-01,
+                                -2.400758277161838e+00, -2.549732539343734e+00,
+                                4.374664141464968e+00,  2.938163982698783e+00};
+    static const double d[4] = {7.784695709041462e-03, 3.224671290700398e-01,
+                                2.445134137142996e+00, 3.754408661907416e+00};
+    double x, q, r, e, u;
+
+    if (p < 0.02425) {
+        q = sqrt(-2.0 * log(p));
+        x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+            ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
+    } else {
+        q = p - 0.5;
+        r = q * q;
+        x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+            (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
+    }
+    /* Halley: e = Phi(x) - p, u = e / phi(x), x -= u / (1 + x u / 2). For x <= 0, Phi(x) =
+     * erfc(-x / sqrt 2) / 2 has no cancellation. */
+    e = 0.5 * erfc(-x / sqrt(2.0)) - p;
+    u = e * sqrt(2.0 * 3.14159265358979323846) * exp(0.5 * x * x);
+    return x - u / (1.0 + 0.5 * x * u);
+}
+
+/* The standard normal quantile Phi^-1(p), 0 < p < 1. */
+static double inv_phi(double p)
+{
+    return p <= 0.5 ? inv_phi_lower(p) : -inv_phi_lower(1.0 - p); /* 1 - p is exact here */
+}
+
+/* The value of v's distribution at probability u in (0, 1). */
+static double dist_quantile(const vary *v, double u)
+{
+    if (v->dist == DIST_NORMAL)
+        return v->p1 + v->p2 * inv_phi(u);
+    double x = v->p1 + (v->p2 - v->p1) * u;
+    if (x >= v->p2) /* rounding; the interval is [a, b) */
+        x = nextafter(v->p2, v->p1);
+    if (x < v->p1)
+        x = v->p1;
+    return x;
+}
+
+/*
+ * Parses DIST ("uniform(A,B)" or "normal(MU,SIGMA)", blanks allowed around the parts) into v.
+ * Returns 0, 1 when text is no distribution at all (does not start with a distribution name and
+ * a parenthesis), or -1 with the reason in why.
+ */
+static int parse_dist(vary *v, const char *text, char *why, size_t whysz)
+{
+    const char *p = text, *open, *close;
+    char *inner, *comma;
+    size_t namelen;
+    int rc = 0;
+
+    while (*p == ' ' || *p == '\t')
+        p++;
+    if (!(open = strchr(p, '(')))
+        return 1;
+    namelen = (size_t)(open - p);
+    while (namelen > 0 && (p[namelen - 1] == ' ' || p[namelen - 1] == '\t'))
+        namelen--;
+    if (namelen == 7 && strncmp(p, "uniform", 7) == 0)
+        v->dist = DIST_UNIFORM;
+    else if (namelen == 6 && strncmp(p, "normal", 6) == 0)
+        v->dist = DIST_NORMAL;
+    else {
+        snprintf(why, whysz, "unknown distribution '%.*s' (known: uniform(A,B), normal(MU,SIGMA))",
+                 (int)namelen, p);
+        return -1;
+    }
+    close = strrchr(open, ')');
+    if (!close || close[strspn(close + 1, " \t") + 1] != '\0') {
+        snprintf(why, whysz, "the distribution must end with ')'");
+        return -1;
+    }
+    if (!(inner = dup_trimmed(open + 1, (size_t)(close - open - 1)))) {
+        snprintf(why, whysz, "out of memory");
+        return -1;
+    }
+    comma = strchr(inner, ',');
+    if (!comma || strchr(comma + 1, ',')) {
+        snprintf(why, whysz, "%s needs exactly two parameters",
+                 v->dist == DIST_UNIFORM ? "uniform(A,B)" : "normal(MU,SIGMA)");
+        rc = -1;
+    } else {
+        char *s1, *s2;
+        *comma = '\0';
+        s1 = dup_trimmed(inner, strlen(inner));
+        s2 = dup_trimmed(comma + 1, strlen(comma + 1));
+        if (!s1 || !s2) {
+            snprintf(why, whysz, "out of memory");
+            rc = -1;
+        } else if (args_parse_double(s1, &v->p1) != 0 || args_parse_double(s2, &v->p2) != 0) {
+            snprintf(why, whysz, "the parameters must be finite numbers");
+            rc = -1;
+        } else if (v->dist == DIST_UNIFORM && !(v->p1 < v->p2 && isfinite(v->p2 - v->p1))) {
+            snprintf(why, whysz, "uniform(A,B) needs A < B");
+            rc = -1;
+        } else if (v->dist == DIST_NORMAL && !(v->p2 > 0)) {
+            snprintf(why, whysz, "normal(MU,SIGMA) needs SIGMA > 0");
+            rc = -1;
+        }
+        free(s1);
+        free(s2);
+    }
+    free(inner);
+    return rc;
+}
+
+/* Does text look like a distribution (uniform or normal, then a parenthesis)? */
+static int looks_like_dist(const char *text)
+{
+    text += strspn(text, " \t");
+    if (strncmp(text, "uniform", 7) == 0)
+        text += 7;
+    else if (strncmp(text, "normal", 6) == 0)
+        text += 6;
+    else
+        return 0;
+    return text[strspn(text, " \t")] == '(';
+}
+
+/* Draws the n values of every varied key (main thread, before any case runs). Returns 0, or -1
+ * without memory. */
+static int draw_samples(sweep_args *a)
+{
+    long n = a->nsample;
+    uint32_t *perm = a->design_mc ? NULL : malloc((size_t)n * sizeof *perm);
+
+    if (!a->design_mc && !perm)
+        return -1;
+    for (int k = 0; k < a->nvary; k++) {
+        vary *v = &a->vary[k];
+        rng g;
+        if (!(v->draws = malloc((size_t)n * sizeof *v->draws))) {
+            free(perm);
+            return -1;
+        }
+        v->n = (int)n;
+        rng_seed(&g, a->seed, k);
+        if (a->design_mc) {
+            for (long i = 0; i < n; i++)
+                v->draws[i] = dist_quantile(v, rng_open01(&g));
+            continue;
+        }
+        /* Latin hypercube: case i gets stratum perm[i] (a uniform random permutation, Fisher-
+         * Yates), and a uniform point inside it. */
+        for (long i = 0; i < n; i++)
+            perm[i] = (uint32_t)i;
+        for (long i = n - 1; i > 0; i--) {
+            long j = (long)rng_below(&g, (uint64_t)i + 1);
+            uint32_t t = perm[i];
+            perm[i] = perm[j];
+            perm[j] = t;
+        }
+        for (long i = 0; i < n; i++) {
+            double lo = (double)perm[i] / (double)n, hi = (double)(perm[i] + 1) / (double)n;
+            double u = ((double)perm[i] + rng_open01(&g)) / (double)n;
+            if (u < lo) /* keep the point inside its stratum despite rounding */
+                u = lo;
+            if (u >= hi)
+                u = nextafter(hi, 0.0);
+            v->draws[i] = dist_quantile(v, u);
+        }
+    }
+    free(perm);
+    return 0;
+}
+
 /* Checks every option value (the keys' existence is checked later, by the model). */
 static int validate(sweep_args *a)
 {
@@ -410,6 +680,32 @@ static int validate(sweep_args *a)
             return bad_value("--threads", a->threads_text, "expected an integer from 1 to 4096");
     } else {
         a->threads = omp_get_max_threads();
+    }
+    if (a->sample_text) {
+        int n;
+        if (args_parse_int(a->sample_text, 1, MAX_SAMPLES, &n) != 0)
+            return bad_value("--sample", a->sample_text, "expected an integer from 1 to 10000000");
+        a->nsample = n;
+    } else if (a->seed_text || a->design_text) {
+        return cli_usage_error("sweep", "%s needs --sample N", a->seed_text ? "--seed" : "--design");
+    }
+    a->seed = 1;
+    if (a->seed_text) {
+        const char *t = a->seed_text;
+        char *end = NULL;
+        unsigned long long x;
+        errno = 0;
+        x = *t >= '0' && *t <= '9' ? strtoull(t, &end, 10) : 0;
+        if (!end || *end || errno != 0)
+            return bad_value("--seed", t, "expected an integer from 0 to 18446744073709551615");
+        a->seed = (uint64_t)x;
+    }
+    if (a->design_text) {
+        static const char *const designs[] = {"lhs", "mc"};
+        int d = args_parse_choice(a->design_text, designs, 2);
+        if (d < 0)
+            return bad_value("--design", a->design_text, "expected lhs or mc");
+        a->design_mc = d == 1;
     }
     if ((rc = parse_metrics(a)) >= 0)
         return rc;
@@ -436,6 +732,24 @@ static int validate(sweep_args *a)
             if (strcmp(a->vary[j].key, v->key) == 0)
                 return bad_value("--vary", text, "this key is already varied");
         type = key_type(v->key);
+        if (a->nsample > 0) {
+            prc = parse_dist(v, eq + 1, why, sizeof why);
+            if (prc == 1)
+                return bad_value("--vary", text,
+                                 "with --sample, expected KEY=uniform(A,B) or KEY=normal(MU,SIGMA)");
+            if (prc != 0)
+                return bad_value("--vary", text, why);
+            if (type && strcmp(type, "real") != 0)
+                return cli_usage_error("sweep",
+                                       "invalid value '%s' for --vary: %s is a%s %s key; only "
+                                       "real keys take a distribution",
+                                       text, v->key, strcmp(type, "integer") == 0 ? "n" : "",
+                                       type);
+            continue; /* unknown keys are found by check_keys; the draws come after the loop */
+        }
+        if (looks_like_dist(eq + 1))
+            return cli_usage_error("sweep", "invalid value '%s' for --vary: a distribution needs "
+                                   "--sample N", text);
         prc = parse_list(v, eq + 1, type && (strcmp(type, "real") == 0 || strcmp(type, "integer") == 0),
                          why, sizeof why);
         if (prc == -2)
@@ -445,6 +759,11 @@ static int validate(sweep_args *a)
         if (a->ncases > MAX_CASES / v->n)
             return cli_usage_error("sweep", "the grid has more than %ld cases", MAX_CASES);
         a->ncases *= v->n;
+    }
+    if (a->nsample > 0) {
+        a->ncases = a->nsample;
+        if (draw_samples(a) != 0)
+            return cli_fail("out of memory");
     }
     return -1;
 }
@@ -460,6 +779,7 @@ static void args_free(sweep_args *a)
             }
             free(v->values);
             free(v->columns);
+            free(v->draws);
         }
     }
     free(a->vary);
@@ -495,19 +815,31 @@ static int on_sample(void *user, const rb_sample *s)
     return 0;
 }
 
-/* The assignment "key=value" of grid value j of v into a new string (NULL: no memory). */
+/* The assignment "key=value" of grid value (or draw) j of v into a new string (NULL: no
+ * memory). */
 static char *assignment(const vary *v, int j)
 {
-    size_t n = strlen(v->key) + strlen(v->values[j]) + 2;
-    char *s = malloc(n);
-    if (s)
-        snprintf(s, n, "%s=%s", v->key, v->values[j]);
+    char buf[40];
+    const char *value = v->values ? v->values[j] : buf;
+    size_t n;
+    char *s;
+
+    if (!v->values)
+        snprintf(buf, sizeof buf, "%.17g", v->draws[j] + 0.0);
+    n = strlen(v->key) + strlen(value) + 2;
+    if ((s = malloc(n)))
+        snprintf(s, n, "%s=%s", v->key, value);
     return s;
 }
 
-/* The grid indices of case c (the last key varies fastest). */
+/* The grid indices of case c (the last key varies fastest); with --sample, draw c of each key. */
 static void case_indices(const sweep_args *a, long c, int *idx)
 {
+    if (a->nsample > 0) {
+        for (int k = 0; k < a->nvary; k++)
+            idx[k] = (int)c;
+        return;
+    }
     for (int k = a->nvary - 1; k >= 0; k--) {
         idx[k] = (int)(c % a->vary[k].n);
         c /= a->vary[k].n;
@@ -656,7 +988,8 @@ static void write_row(FILE *out, const sweep_args *a, long c, const case_result 
         case_indices(a, c, ip);
         for (int k = 0; k < a->nvary; k++) {
             putc(',', out);
-            put_field(out, a->vary[k].columns[ip[k]]);
+            const vary *v = &a->vary[k];
+            put_field(out, v->columns ? v->columns[ip[k]] : csv_double(buf, v->draws[ip[k]]));
         }
         if (ip != idx)
             free(ip);

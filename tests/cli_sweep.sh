@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Tests of `rotbeam sweep`: grid order, omega1 against `rotbeam modes`, independence of the
-# thread count, failing cases, an unknown --vary key, the verdict of the paper's 0.3 rad/s gains.
+# thread count, failing cases, an unknown --vary key, --sample (Latin hypercube, Monte Carlo), the
+# verdict of the paper's 0.3 rad/s gains.
 # Usage: bash tests/cli_sweep.sh <path-to-rotbeam> <tests/data dir>
 # Prints one line per failure and a closing "N passed, M failed"; exits 1 on any failure.
 set -u
@@ -141,6 +142,104 @@ run sweep "$data/table1.ini" --vary model.type=simplified,full --vary ppf.enable
 expect_rc "words" 0
 expect_eq "words column" "$(printf '%s\n' "$out" | tail -n +2 | cut -d, -f2,3 | tr '\n' ' ')" \
     "simplified,true simplified,false full,true full,false "
+
+# ---- --sample: Latin hypercube and Monte Carlo draws -------------------------------------------
+
+# column N of the data rows of a CSV file
+col() { tail -n +2 "$1" | cut -d, -f"$2"; }
+
+SAMPLE=(--set model.type=simplified --vary 'beam.length=uniform(1,2)' --vary 'motion.speed=normal(1,0.2)'
+        --metrics omega1)
+run sweep --sample 20 --seed 42 "${SAMPLE[@]}" -o "$tmp/s42a.csv"
+expect_rc "--sample seed 42" 0
+expect_eq "--sample header" "$(head -n 1 "$tmp/s42a.csv")" "case,beam.length,motion.speed,omega1,error"
+expect_eq "--sample rows" "$(tail -n +2 "$tmp/s42a.csv" | wc -l | tr -d ' ')" 20
+expect_eq "--sample no errors" "$(col "$tmp/s42a.csv" 5 | tr -d '\n')" ""
+run sweep --sample 20 --seed 42 "${SAMPLE[@]}" -o "$tmp/s42b.csv"
+if cmp -s "$tmp/s42a.csv" "$tmp/s42b.csv"; then pass; else fail "--sample: same seed, different CSV"; fi
+run sweep --sample 20 --seed 43 "${SAMPLE[@]}" -o "$tmp/s43.csv"
+expect_rc "--sample seed 43" 0
+if [ "$(col "$tmp/s42a.csv" 2-3)" != "$(col "$tmp/s43.csv" 2-3)" ]; then pass; else
+    fail "--sample: seeds 42 and 43 give the same values"; fi
+run sweep --sample 20 "${SAMPLE[@]}" -o "$tmp/s1.csv"
+run sweep --sample 20 --seed 1 "${SAMPLE[@]}" -o "$tmp/s1b.csv"
+if cmp -s "$tmp/s1.csv" "$tmp/s1b.csv"; then pass; else fail "--sample: the default seed is not 1"; fi
+run sweep --sample 50 --seed 9 --design mc "${SAMPLE[@]}" --threads 1 -o "$tmp/st1.csv"
+expect_rc "--sample --threads 1" 0
+run sweep --sample 50 --seed 9 --design mc "${SAMPLE[@]}" --threads 2 -o "$tmp/st2.csv"
+if cmp -s "$tmp/st1.csv" "$tmp/st2.csv"; then pass; else fail "--sample: --threads 1 and 2 differ"; fi
+run sweep --sample 50 --seed 9 "${SAMPLE[@]}" --threads 1 -o "$tmp/sl1.csv"
+run sweep --sample 50 --seed 9 "${SAMPLE[@]}" --threads 2 -o "$tmp/sl2.csv"
+if cmp -s "$tmp/sl1.csv" "$tmp/sl2.csv"; then pass; else fail "--sample lhs: --threads 1 and 2 differ"; fi
+
+# lhs: exactly one of 10 values in each [1 + k/10, 1 + (k+1)/10)
+run sweep --sample 10 --seed 5 --design lhs --vary 'beam.length=uniform(1,2)' --metrics omega1 \
+    -o "$tmp/lhs.csv"
+expect_rc "lhs 10" 0
+strata=$(col "$tmp/lhs.csv" 2 | awk '{ for (k = 0; k < 10; k++)
+        if ($1 + 0 >= 1 + k / 10 && $1 + 0 < 1 + (k + 1) / 10) n[k]++ }
+    END { for (k = 0; k < 10; k++) printf "%d", n[k] + 0 }')
+expect_eq "lhs one value per stratum" "$strata" 1111111111
+# the strata are permuted: the values are not in increasing order (for this seed)
+if [ "$(col "$tmp/lhs.csv" 2)" != "$(col "$tmp/lhs.csv" 2 | sort -g)" ]; then pass; else
+    fail "lhs: the strata are not permuted"; fi
+
+# mc: values in [1, 2), not stratified
+run sweep --sample 200 --seed 5 --design mc --vary 'beam.length=uniform(1,2)' --metrics omega1 \
+    -o "$tmp/mc.csv"
+expect_rc "mc 200" 0
+expect_eq "mc rows" "$(col "$tmp/mc.csv" 2 | awk '$1 + 0 >= 1 && $1 + 0 < 2' | wc -l | tr -d ' ')" 200
+
+# normal: sample mean and standard deviation near mu and sigma (lhs and mc)
+for design in lhs mc; do
+    run sweep --sample 2000 --seed 11 --design "$design" --set model.type=simplified \
+        --vary 'motion.speed=normal(1,0.5)' --metrics omega1 -o "$tmp/normal.csv"
+    expect_rc "normal $design" 0
+    stats=$(col "$tmp/normal.csv" 2 | awk '{ s += $1; q += $1 * $1; n++ }
+        END { m = s / n; sd = sqrt((q - n * m * m) / (n - 1)); printf "%d %.6f %.6f", n, m, sd }')
+    read -r n mean sd <<<"$stats"
+    if [ "$n" = 2000 ] && awk -v m="$mean" -v s="$sd" \
+        'BEGIN { d = m - 1; if (d < 0) d = -d; r = s / 0.5 - 1; if (r < 0) r = -r;
+                 exit !(d < 0.05 && r < 0.1) }'; then pass; else
+        fail "normal $design: n $n, mean $mean, sd $sd (expected about 1 and 0.5)"; fi
+done
+
+# mistakes
+for bad in 'beam.length=uniform(2,1)' 'beam.length=uniform(1,1)' 'beam.length=normal(1,0)' \
+    'beam.length=normal(1,-0.1)' 'beam.length=gamma(1,2)' 'beam.length=uniform(1)' \
+    'beam.length=uniform(1,2,3)' 'beam.length=uniform(1,inf)' 'beam.length=normal(x,1)' \
+    'beam.length=uniform(1,2' 'beam.length=1,2' 'mesh.elements=normal(6,1)' \
+    'model.type=uniform(0,1)'; do
+    run sweep --sample 5 --vary "$bad" --metrics omega1
+    expect_rc "--sample --vary $bad" 2
+    expect_err "--sample --vary $bad" "--vary" "$bad"
+    expect_eq "--sample --vary $bad: no rows" "$out" ""
+done
+run sweep --vary 'beam.length=uniform(1,2)' --metrics omega1
+expect_rc "distribution without --sample" 2
+expect_err "distribution without --sample" "--sample"
+for bad in 0 10000001 -3 1.5 x; do
+    run sweep --sample "$bad" --vary 'beam.length=uniform(1,2)' --metrics omega1
+    expect_rc "--sample $bad" 2
+    expect_err "--sample $bad" "--sample"
+done
+run sweep --sample 3 --seed -1 --vary 'beam.length=uniform(1,2)' --metrics omega1
+expect_rc "--seed -1" 2
+expect_err "--seed -1" "--seed"
+run sweep --sample 3 --seed 18446744073709551616 --vary 'beam.length=uniform(1,2)' --metrics omega1
+expect_rc "--seed 2^64" 2
+run sweep --sample 3 --seed 18446744073709551615 --vary 'beam.length=uniform(1,2)' --metrics omega1
+expect_rc "--seed 2^64-1" 0
+run sweep --sample 3 --design grid --vary 'beam.length=uniform(1,2)' --metrics omega1
+expect_rc "--design grid" 2
+expect_err "--design grid" "--design"
+run sweep --seed 3 --vary beam.length=1 --metrics omega1
+expect_rc "--seed without --sample" 2
+run sweep --design mc --vary beam.length=1 --metrics omega1
+expect_rc "--design without --sample" 2
+run sweep --sample 3 --vary 'nosection.key=uniform(1,2)' --metrics omega1
+expect_rc "--sample unknown key" 1
+expect_err "--sample unknown key" "nosection"
 
 # ---- the paper's 0.3 rad/s gains: g3 = 10 is not unstable, g3 = 30 is -------------------------
 
