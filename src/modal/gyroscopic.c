@@ -257,7 +257,6 @@ rb_status rb_modal_gyroscopic(const rb_fe *fe, rb_hub_bc hub, rb_plane plane, do
     }
     free(q);
     free(Mcopy);
-    (void)nv;
 done:
     gyro_free(&w);
     free(H);
