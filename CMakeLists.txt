@@ -18,6 +18,8 @@ pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+# NLopt: the derivative-free optimisers behind rb_tune (rotbeam tune, rotbeam paper).
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 # SUNDIALS 6.4 ships no pkg-config file: its CMake package gives the SUNDIALS:: targets.
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS ida nvecserial)
 
@@ -42,7 +44,7 @@ target_include_directories(rotbeam
 target_compile_definitions(rotbeam PRIVATE _DEFAULT_SOURCE)
 target_compile_options(rotbeam PRIVATE ${ROTBEAM_WARN})
 target_link_libraries(rotbeam PRIVATE SUNDIALS::ida SUNDIALS::nvecserial
-                      PkgConfig::LAPACKE PkgConfig::OPENBLAS PkgConfig::INIH m)
+                      PkgConfig::LAPACKE PkgConfig::OPENBLAS PkgConfig::INIH PkgConfig::NLOPT m)
 set_target_properties(rotbeam PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
                       PUBLIC_HEADER ${PROJECT_SOURCE_DIR}/include/rotbeam.h)
 
@@ -58,6 +60,22 @@ target_include_directories(rotbeam_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli)
 find_package(OpenMP REQUIRED COMPONENTS C)
 target_link_libraries(rotbeam_cli PRIVATE rotbeam PkgConfig::PLPLOT PkgConfig::OPENBLAS
                       OpenMP::OpenMP_C m)
+# MPI (OpenMPI): `mpirun -np P rotbeam sweep ...` spreads the cases over the ranks. MPI is
+# initialised only when the process was started by an MPI launcher (see cli/cmd_sweep.c), so a
+# plain `rotbeam` never touches it. ROTBEAM_MPI=OFF (or no MPI found) builds without it.
+option(ROTBEAM_MPI "Build rotbeam sweep with MPI support (OpenMPI)" ON)
+if(ROTBEAM_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
+if(ROTBEAM_MPI AND MPI_C_FOUND)
+  target_link_libraries(rotbeam_cli PRIVATE MPI::MPI_C)
+  target_compile_definitions(rotbeam_cli PRIVATE ROTBEAM_HAVE_MPI=1)
+  set(ROTBEAM_HAVE_MPI ON)
+  set(ROTBEAM_MPIEXEC "${MPIEXEC_EXECUTABLE}")
+else()
+  set(ROTBEAM_HAVE_MPI OFF)
+  set(ROTBEAM_MPIEXEC "")
+endif()
 
 # ---- install: library, header, pkg-config file, CLI ----------------------------------------
 configure_file(${PROJECT_SOURCE_DIR}/cmake/rotbeam.pc.in ${PROJECT_BINARY_DIR}/rotbeam.pc @ONLY)

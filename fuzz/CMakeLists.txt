@@ -11,7 +11,7 @@ target_compile_definitions(rotbeam_fuzz PRIVATE _DEFAULT_SOURCE)
 target_compile_options(rotbeam_fuzz PRIVATE ${ROTBEAM_WARN} ${ROTBEAM_FUZZ_SAN}
                        -fsanitize=fuzzer-no-link)
 target_link_libraries(rotbeam_fuzz PUBLIC SUNDIALS::ida SUNDIALS::nvecserial
-                      PkgConfig::LAPACKE PkgConfig::OPENBLAS PkgConfig::INIH m)
+                      PkgConfig::LAPACKE PkgConfig::OPENBLAS PkgConfig::INIH PkgConfig::NLOPT m)
 
 # fuzz_model: model files (rb_model_read_ini); fuzz_set: --set lines (rb_model_set) and the
 # CLI's number and speed-list parsers (cli/args.c compiled in).

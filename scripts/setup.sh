@@ -11,6 +11,8 @@ PKGS=(build-essential cmake pkgconf
       libinih-dev
       libcmocka-dev
       libplplot-dev plplot-driver-cairo
+      libnlopt-dev                    # rotbeam tune (derivative-free optimisers)
+      libopenmpi-dev openmpi-bin      # mpirun -np P rotbeam sweep (tests/cli_sweep_mpi.sh)
       valgrind                        # tests/valgrind_cli.sh (memcheck runs of the CLI)
       clang-14 libclang-rt-14-dev)   # fuzz/ (libFuzzer runtime): tests/fuzz_smoke.sh
 

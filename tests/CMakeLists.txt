@@ -53,3 +53,10 @@ if(NOT "${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${CMAKE_BUILD_TYPE}} ${CMAKE_EXE_LINKER
   set_tests_properties(fuzz_smoke PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE
                        ENVIRONMENT "ROTBEAM_FUZZ_BUILD_DIR=${PROJECT_BINARY_DIR}/fuzz-build")
 endif()
+
+# The 2-rank MPI run of rotbeam sweep (tests/cli_sweep_mpi.sh): OpenMPI refuses to run as root
+# (CI) without its allow-run-as-root variables; exit 77 (no MPI in this build) is a skip.
+if(TEST cli_sweep_mpi)
+  set_tests_properties(cli_sweep_mpi PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;ROTBEAM_MPIEXEC=${ROTBEAM_MPIEXEC}")
+endif()
