@@ -9,3 +9,8 @@ foreach(src ${ROTBEAM_BENCH_SOURCES})
   # the library is static by default: its private dependencies come along
   target_link_libraries(${name} PRIVATE SUNDIALS::ida SUNDIALS::nvecserial)
 endforeach()
+
+# bench_sweep runs the CLI (and mpiexec when the build has MPI) as child processes.
+target_compile_definitions(bench_sweep PRIVATE ROTBEAM_CLI="$<TARGET_FILE:rotbeam_cli>"
+                           ROTBEAM_MPIEXEC="${ROTBEAM_MPIEXEC}")
+add_dependencies(bench_sweep rotbeam_cli)
