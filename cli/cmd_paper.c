@@ -3,7 +3,8 @@
  * system — natural frequencies at rest and at the four hub speeds, and for each speed case 1
  * (PPF only, prescribed speed) against case 2 (PPF + MEF with the paper's gains, hub free),
  * with the closed-loop stability of each; where the paper's gains make the ideal loop unstable,
- * a case 2b with the largest stable g3 (times a margin). Tables on stdout, CSV files, one figure
+ * a case 2b with the largest stable g3 (times a margin); and a case "tuned" with the MEF gains
+ * that rb_tune finds at that speed, compared with the paper's. Tables on stdout, CSV files, one figure
  * per speed in the style of Figs. 3-6, and a README.txt in the output directory.
  *
  * The simulations are independent and run in parallel (OpenMP); everything is printed and
@@ -40,6 +41,12 @@
 #define ATOL 1e-8
 #define WINDOW_START 30.0 /* [s] the largest |tip| is taken over WINDOW_START .. DURATION */
 #define G3_MARGIN 0.99    /* case 2b: g3 = G3_MARGIN x the largest stable g3 */
+/* The tuned case: rb_tune of mef.g1, g2, g3 at each speed alone (default bounds, objective
+ * damping of the TUNE_MODES lowest modes), a few starts to keep the study quick. */
+#define TUNE_MODES RB_TUNE_DEFAULT_MODES
+#define TUNE_STARTS 4
+#define TUNE_MAX_EVALS 300
+#define TUNE_SEED 1ull
 
 /* The four speeds of Figs. 3-6 and the MEF gains given under each figure. */
 static const struct {
@@ -71,7 +78,9 @@ static const char usage[] =
     "  - the closed-loop eigenvalues of every case (verdict, least damping ratio).\n"
     "    Where the paper's gains make the ideal loop unstable this is said plainly;\n"
     "    case 2 is still run (it diverges: its rows up to the stop are kept), and a\n"
-    "    case 2b with the same g1, g2 and g3 = 0.99 x the largest stable g3 is added.\n"
+    "    case 2b with the same g1, g2 and g3 = 0.99 x the largest stable g3 is added;\n"
+    "  - per speed, a case 'tuned': the MEF gains of 'rotbeam tune' at that speed\n"
+    "    (least damping of the 3 lowest modes, 4 starts), compared with the paper's.\n"
     "\n"
     "Every run: 10 mm initial tip deflection (a static pluck), 40 s, output every\n"
     "0.01 s, rtol 1e-6, atol 1e-8, 10 elements (a node at the patch end). A run\n"
@@ -88,12 +97,14 @@ static const char usage[] =
     "Files in DIR (each appears complete or not at all):\n"
     "  frequencies.csv    hub,speed_rad_s,mode,frequency_rad_s,frequency_hz,\n"
     "                     frequency_sim_mesh_rad_s\n"
-    "  speed_0.3.csv ...  t,tip_case1_mm,tip_case2_mm[,tip_case2b_mm]; the cells of\n"
+    "  speed_0.3.csv ...  t,tip_case1_mm,tip_case2_mm[,tip_case2b_mm],\n"
+    "                     tip_casetuned_mm; the cells of\n"
     "                     a run after it stopped are empty\n"
     "  fig3_speed_0.3.png, fig4_speed_1.png, fig5_speed_3.png, fig6_speed_4.5.png\n"
     "                     tip deflection against time, case 1 dashed, case 2 solid,\n"
-    "                     case 2b long dashes\n"
-    "  summary.csv        per speed and case: gains, verdict, least damping ratio,\n"
+    "                     case 2b long dashes, tuned green\n"
+    "  summary.csv        per speed and case: gains, verdict, least damping ratio\n"
+    "                     (all modes, and of the 3 lowest),\n"
     "                     effective hub inertia, largest |tip| over 30-40 s [mm]\n"
     "                     ('diverged' when the run stopped before 40 s)\n"
     "  README.txt         the set-up and the findings in words\n"
@@ -109,8 +120,8 @@ const cli_command cli_cmd_paper = {
 
 /* ---- the cases ---------------------------------------------------------------------------- */
 
-typedef enum case_kind { CASE_1 = 0, CASE_2, CASE_2B, N_KINDS } case_kind;
-static const char *const case_name[N_KINDS] = {"1", "2", "2b"};
+typedef enum case_kind { CASE_1 = 0, CASE_2, CASE_2B, CASE_TUNED, N_KINDS } case_kind;
+static const char *const case_name[N_KINDS] = {"1", "2", "2b", "tuned"};
 
 typedef struct study study;
 
@@ -124,6 +135,7 @@ typedef struct study_case {
     /* closed-loop stability */
     rb_verdict verdict;
     double zeta, zeta_frequency; /* least damped non-rigid eigenvalue */
+    double zeta_k, zeta_k_frequency; /* least damped of the TUNE_MODES lowest non-rigid ones */
     double inertia;              /* effective hub inertia, NaN without a hub DOF */
     /* the run */
     double *tip; /* [m] by output index t = k STEP; NaN where there is none */
@@ -147,6 +159,11 @@ struct study {
     study_case cases[N_SPEEDS * N_KINDS];
     double g3_largest[N_SPEEDS]; /* NaN when case 2 is not unstable */
     rb_status g3_status[N_SPEEDS];
+    /* the tuned case: rb_tune at each speed, and the paper's gains evaluated the same way */
+    rb_tune_result tuned[N_SPEEDS];
+    rb_tune_speed_eval tuned_eval[N_SPEEDS], paper_eval[N_SPEEDS];
+    double tune_hi[N_SPEEDS][3]; /* the default upper bounds of g1, g2, g3 */
+    int tune_found[N_SPEEDS];    /* 0: no gains within the bounds are stable (no tuned case) */
     progress bar;
     int show_progress;
 };
@@ -203,9 +220,56 @@ static rb_status analyse(const rb_params *p, study_case *c, rb_error *err)
             c->zeta_frequency = ev.frequency;
         }
     }
+    c->zeta_k = c->zeta_k_frequency = NAN;
+    for (int i = 0, taken = 0; s == RB_OK && i < rb_stability_count(st) && taken < TUNE_MODES; i++) {
+        rb_eigenvalue ev;
+        if ((s = rb_stability_get(st, i, &ev)) != RB_OK || ev.rigid)
+            continue;
+        taken++;
+        if (!(ev.damping_ratio >= c->zeta_k)) {
+            c->zeta_k = ev.damping_ratio;
+            c->zeta_k_frequency = ev.frequency;
+        }
+    }
     c->inertia = rb_stability_effective_inertia(st);
     rb_stability_destroy(st);
     return s;
+}
+
+/* rb_tune of the MEF gains of case 2 at its speed alone; the paper's gains evaluated the same way. */
+static rb_status tune_speed(study *s, int is, rb_error *err)
+{
+    const study_case *c2 = case_at(s, is, CASE_2);
+    static const rb_tune_gain gains[3] = {RB_TUNE_MEF_G1, RB_TUNE_MEF_G2, RB_TUNE_MEF_G3};
+    const double own[3] = {paper[is].g1, paper[is].g2, paper[is].g3};
+    rb_tune *t = NULL;
+    rb_tune_eval ev;
+    rb_status st = rb_tune_create(&s->p, &c2->o, &t, err);
+    for (int k = 0; k < 3 && st == RB_OK; k++)
+        st = rb_tune_add_gain(t, gains[k], err);
+    if (st == RB_OK)
+        st = rb_tune_set_speeds(t, &paper[is].speed, 1, err);
+    if (st == RB_OK)
+        st = rb_tune_set_objective(t, RB_TUNE_DAMPING, TUNE_MODES, err);
+    if (st == RB_OK)
+        st = rb_tune_set_starts(t, TUNE_STARTS, TUNE_SEED, err);
+    if (st == RB_OK)
+        st = rb_tune_set_stopping(t, RB_TUNE_DEFAULT_XTOL_REL, TUNE_MAX_EVALS, err);
+    if (st == RB_OK)
+        st = rb_tune_prepare(t, err);
+    for (int k = 0; k < 3 && st == RB_OK; k++)
+        rb_tune_get_gain(t, k, NULL, NULL, &s->tune_hi[is][k]);
+    if (st == RB_OK)
+        st = rb_tune_run(t, NULL, NULL, &s->tuned[is], err);
+    s->tune_found[is] = st == RB_OK;
+    if (st == RB_ERR_NOCONV) /* a finding, not a failure */
+        st = RB_OK;
+    if (st == RB_OK && s->tune_found[is])
+        st = rb_tune_evaluate(t, s->tuned[is].gains, &ev, &s->tuned_eval[is], err);
+    if (st == RB_OK)
+        st = rb_tune_evaluate(t, own, &ev, &s->paper_eval[is], err);
+    rb_tune_destroy(t);
+    return st;
 }
 
 /* ---- the runs ----------------------------------------------------------------------------- */
@@ -491,6 +555,12 @@ static void case_note(const study *s, const study_case *c, char *buf, size_t n)
             snprintf(buf, n, "paper's gains: ideal loop UNSTABLE");
     } else if (c->kind == CASE_2B) {
         snprintf(buf, n, "g3 = %g x the largest stable g3 = %.4g", G3_MARGIN, g3max);
+    } else if (c->kind == CASE_TUNED) {
+        snprintf(buf, n,
+                 "MEF gains of rotbeam tune at this speed (objective damping of the %d lowest modes; "
+                 "%d starts): %.4g against %.4g for the paper's gains (%s)",
+                 TUNE_MODES, TUNE_STARTS, s->tuned_eval[c->ispeed].damping,
+                 s->paper_eval[c->ispeed].damping, rb_verdict_name(s->paper_eval[c->ispeed].verdict));
     } else if (c->verdict == RB_MARGINAL) {
         snprintf(buf, n, "marginal: the least damped mode (%.4g rad/s) is undamped (no "
                          "structural damping)", c->zeta_frequency);
@@ -506,12 +576,13 @@ static int write_summary(FILE *f, void *ctx)
     study *s = ctx;
     char c1[CSV_DOUBLE_SIZE], c2[CSV_DOUBLE_SIZE], c3[CSV_DOUBLE_SIZE], c4[CSV_DOUBLE_SIZE];
     char c5[CSV_DOUBLE_SIZE], c6[CSV_DOUBLE_SIZE], c7[CSV_DOUBLE_SIZE], c8[CSV_DOUBLE_SIZE];
-    char c9[CSV_DOUBLE_SIZE], c10[CSV_DOUBLE_SIZE], c11[CSV_DOUBLE_SIZE];
+    char c9[CSV_DOUBLE_SIZE], c10[CSV_DOUBLE_SIZE], c11[CSV_DOUBLE_SIZE], c12[CSV_DOUBLE_SIZE];
     char tip[64], note[1024];
 
     fputs("speed_rad_s,figure,case,control,hub,ppf_gain,ppf_damping,ppf_frequency_rad_s,"
           "mef_g1,mef_g2,mef_g3,verdict,least_damping_ratio,least_damped_frequency_rad_s,"
-          "effective_hub_inertia_kg_m2,max_abs_tip_30_40s_mm,stopped_at_s,note\n",
+          "damping_ratio_lowest_modes,effective_hub_inertia_kg_m2,max_abs_tip_30_40s_mm,"
+          "stopped_at_s,note\n",
           f);
     for (int is = 0; is < N_SPEEDS; is++) {
         for (int k = 0; k < N_KINDS; k++) {
@@ -528,14 +599,14 @@ static int write_summary(FILE *f, void *ctx)
             for (char *q = note; *q; q++)
                 if (*q == ',' || *q == '"' || *q == '\n')
                     *q = *q == ',' ? ';' : ' ';
-            fprintf(f, "%s,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n",
+            fprintf(f, "%s,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n",
                     field(c1, paper[is].speed), paper[is].figure, case_name[k],
                     control_name((case_kind)k), mef ? "free" : "prescribed",
                     field(c2, co->ppf_gain), field(c3, co->ppf_damping),
                     field(c4, co->ppf_frequency), field(c5, mef ? co->mef_g1 : NAN),
                     field(c6, mef ? co->mef_g2 : NAN), field(c7, mef ? co->mef_g3 : NAN),
                     rb_verdict_name(c->verdict), field(c8, c->zeta),
-                    field(c9, c->zeta_frequency), field(c10, c->inertia), tip,
+                    field(c9, c->zeta_frequency), field(c12, c->zeta_k), field(c10, c->inertia), tip,
                     field(c11, c->diverged || c->stopped ? c->t_stop : NAN), note);
         }
     }
@@ -545,7 +616,7 @@ static int write_summary(FILE *f, void *ctx)
 static void print_summary(const study *s)
 {
     printf("Summary: every case starts from a 10 mm static tip pluck; max |tip| over 30-40 s\n");
-    printf("  %-5s %-3s %-4s %-7s %5s %5s %7s  %-8s %10s %10s %9s  %s\n", "speed", "fig", "case",
+    printf("  %-5s %-3s %-5s %-7s %5s %5s %7s  %-8s %10s %10s %9s  %s\n", "speed", "fig", "case",
            "control", "g1", "g2", "g3", "verdict", "least zeta", "at [rad/s]", "I_eff", "max |tip| [mm]");
     for (int is = 0; is < N_SPEEDS; is++) {
         for (int k = 0; k < N_KINDS; k++) {
@@ -555,8 +626,8 @@ static void print_summary(const study *s)
             if (!c->used)
                 continue;
             if (co->mef_enabled) {
-                snprintf(g1, sizeof g1, "%g", co->mef_g1);
-                snprintf(g2, sizeof g2, "%g", co->mef_g2);
+                snprintf(g1, sizeof g1, "%.4g", co->mef_g1);
+                snprintf(g2, sizeof g2, "%.4g", co->mef_g2);
                 snprintf(g3, sizeof g3, "%.4g", co->mef_g3);
             }
             if (isfinite(c->inertia))
@@ -568,7 +639,7 @@ static void print_summary(const study *s)
                          c->t_stop);
             else
                 snprintf(tip, sizeof tip, "%.4g", 1e3 * c->max_tip);
-            printf("  %-5g %-3d %-4s %-7s %5s %5s %7s  %-8s %10.2g %10.4g %9s  %s\n",
+            printf("  %-5g %-3d %-5s %-7s %5s %5s %7s  %-8s %10.2g %10.4g %9s  %s\n",
                    paper[is].speed, paper[is].figure, case_name[k], control_name((case_kind)k),
                    g1, g2, g3, rb_verdict_name(c->verdict), c->zeta, c->zeta_frequency, ie, tip);
         }
@@ -577,6 +648,29 @@ static void print_summary(const study *s)
            "  C_v M^-1 C_v^T; it must stay positive. 'marginal': the least damped eigenvalue is\n"
            "  an undamped high finite-element mode on the imaginary axis - the model has no\n"
            "  structural damping.)\n\n");
+}
+
+/* The paper's hand-picked MEF gains against tuned ones, one line per speed (stdout, README). */
+static void tuning_lines(FILE *f, const study *s)
+{
+    fprintf(f, "Paper's MEF gains against tuned ones (rotbeam tune of g1, g2, g3 at each speed: the\n"
+               "least damping ratio of the %d lowest non-rigid closed-loop modes, stable at that speed,\n"
+               "default bounds, %d starts, at most %d evaluations each; PPF as in case 2):\n",
+            TUNE_MODES, TUNE_STARTS, TUNE_MAX_EVALS);
+    for (int is = 0; is < N_SPEEDS; is++) {
+        const rb_tune_speed_eval *pe = &s->paper_eval[is], *te = &s->tuned_eval[is];
+        fprintf(f, "  %-4g rad/s: paper (%g, %g, %g) zeta = %-9.4g %-8s | ", paper[is].speed, paper[is].g1,
+                paper[is].g2, paper[is].g3, pe->damping + 0.0, rb_verdict_name(pe->verdict));
+        if (s->tune_found[is])
+            fprintf(f, "tuned (%.4g, %.4g, %.4g) zeta = %.4g %s\n", s->tuned[is].gains[0],
+                    s->tuned[is].gains[1], s->tuned[is].gains[2], te->damping + 0.0,
+                    rb_verdict_name(te->verdict));
+        else
+            fprintf(f, "tuned: no stable gains within the bounds\n");
+    }
+    fprintf(f, "  (g3 upper bound 0.99 x (I_h + I_b)/(C_v M^-1 C_v^T) - 1 = %.4g; the tuned case is\n"
+               "  also simulated: 'tuned' in summary.csv, speed_*.csv and the figures)\n\n",
+            s->tune_hi[0][2]);
 }
 
 /* The findings in words, to stdout and README.txt; one item per speed, in speed order. */
@@ -704,11 +798,21 @@ static int write_figure(const char *dir, const study *s, int is, const double *t
                      "case 2b: PPF + MEF (g#d1#u = %g, g#d2#u = %g, g#d3#u = %.4g = %g #[0x00d7] "
                      "largest stable g#d3#u), free hub",
                      co->mef_g1, co->mef_g2, co->mef_g3, G3_MARGIN);
+        if (k == CASE_TUNED)
+            snprintf(labels[k], sizeof labels[k],
+                     "tuned: PPF + MEF (rotbeam tune: g#d1#u = %.4g, g#d2#u = %.4g, g#d3#u = %.4g), "
+                     "free hub",
+                     co->mef_g1, co->mef_g2, co->mef_g3);
         curves[n] = (paper_curve){t, mm[k], (size_t)c->cap,
                                   k == CASE_1   ? PAPER_DASHED
                                   : k == CASE_2 ? PAPER_SOLID
-                                                : PAPER_OTHER,
-                                  labels[k], k == CASE_1 ? "case 1" : k == CASE_2 ? "case 2" : "case 2b",
+                                  : k == CASE_2B ? PAPER_OTHER
+                                                 : PAPER_TUNED,
+                                  labels[k],
+                                  k == CASE_1    ? "case 1"
+                                  : k == CASE_2  ? "case 2"
+                                  : k == CASE_2B ? "case 2b"
+                                                 : "tuned",
                                   c->diverged || c->stopped};
         n++;
     }
@@ -753,16 +857,18 @@ static int write_readme(FILE *f, void *ctx)
             "the gains given under Figs. 3-6, hub free about the constant reference speed.\n"
             "Case 2b (only where case 2 is unstable) = case 2 with g3 = %g x the largest g3 for\n"
             "which the ideal loop is not unstable (bisection on the closed-loop eigenvalues).\n"
+            "Case tuned = case 2 with the MEF gains of rotbeam tune at that speed (see below).\n"
             "Both controllers are ideal (continuous, no delay). A run counts as diverged when\n"
             "the integrator stops or |tip| exceeds the beam length. The frequency table uses %d\n"
             "elements (frequency_sim_mesh_rad_s: the %d-element values of the simulated model).\n"
             "\n"
             "Files: frequencies.csv, speed_<S>.csv (tip deflections [mm]; empty cells after a\n"
             "diverged run stopped), fig<N>_speed_<S>.png (case 1 dashed, case 2 solid, case 2b\n"
-            "long dashes), summary.csv (per speed and case).\n"
+            "long dashes, tuned green), summary.csv (per speed and case).\n"
             "\n",
             rb_version(), s->p.elements, 1e3 * TIP_PLUCK, DURATION, STEP, RTOL, ATOL, G3_MARGIN,
             FREQ_ELEMENTS, SIM_ELEMENTS);
+    tuning_lines(f, s);
     findings(f, s);
     return 0;
 }
@@ -783,7 +889,7 @@ static int study_run(const char *dir, int quiet)
     rb_error err = {RB_OK, ""};
     rb_status st = RB_OK;
     struct timespec t0, t1;
-    double t_freq, t_stab, t_sim, t_out, run_sum = 0;
+    double t_freq, t_stab, t_tune, t_sim, t_out, run_sum = 0;
     char why[1200];
     int rc = CLI_EXIT_FAILURE, order[N_SPEEDS * N_KINDS], njobs = 0, bad = -1, incomplete = 0;
     long cap = (long)floor(DURATION / STEP + 1e-9) + 2;
@@ -840,7 +946,7 @@ static int study_run(const char *dir, int quiet)
         c->limit = s->p.beam.length;
         c->inertia = c->zeta = c->zeta_frequency = NAN;
         case_options(&c->o, &s->p, c->ispeed, c->kind, paper[c->ispeed].g3);
-        c->used = c->kind != CASE_2B;
+        c->used = c->kind != CASE_2B && c->kind != CASE_TUNED;
     }
 #pragma omp parallel for schedule(dynamic, 1)
     for (int is = 0; is < N_SPEEDS; is++) {
@@ -870,6 +976,30 @@ static int study_run(const char *dir, int quiet)
         }
     }
     t_stab = seconds_since(&t1);
+
+    /* 2b. The tuned gains of each speed (rb_tune, serial inside; the speeds in parallel). */
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int is = 0; is < N_SPEEDS; is++) {
+        study_case *ct = case_at(s, is, CASE_TUNED);
+        ct->status = tune_speed(s, is, &ct->err);
+        if (ct->status != RB_OK || !s->tune_found[is])
+            continue;
+        case_options(&ct->o, &s->p, is, CASE_TUNED, s->tuned[is].gains[2]);
+        ct->o.control.mef_g1 = s->tuned[is].gains[0];
+        ct->o.control.mef_g2 = s->tuned[is].gains[1];
+        ct->used = 1;
+        ct->status = analyse(&s->p, ct, &ct->err);
+    }
+    for (int is = 0; is < N_SPEEDS; is++) {
+        study_case *ct = case_at(s, is, CASE_TUNED);
+        if (ct->status != RB_OK) {
+            cli_fail("speed %g rad/s, tuning the MEF gains: %s", paper[is].speed,
+                     ct->err.message[0] ? ct->err.message : rb_status_text(ct->status));
+            goto done;
+        }
+    }
+    t_tune = seconds_since(&t1);
 
     /* 3. The simulations, in parallel; the slow ones (case 1: no MEF damping of the high modes)
      * are handed out first. */
@@ -914,6 +1044,7 @@ static int study_run(const char *dir, int quiet)
     /* 4. Tables and files. */
     clock_gettime(CLOCK_MONOTONIC, &t1);
     print_summary(s);
+    tuning_lines(stdout, s);
     findings(stdout, s);
     printf("\n");
     fflush(stdout);
@@ -956,9 +1087,9 @@ static int study_run(const char *dir, int quiet)
     fflush(stdout);
     if (!quiet)
         fprintf(stderr,
-                "rotbeam paper: frequencies %.2f s, stability %.2f s, %d simulations %.2f s on %d "
-                "%s (%.2f s of run time), files and figures %.2f s; total %.2f s\n",
-                t_freq, t_stab, njobs, t_sim, omp_get_max_threads(),
+                "rotbeam paper: frequencies %.2f s, stability %.2f s, tuning %.2f s, %d simulations "
+                "%.2f s on %d %s (%.2f s of run time), files and figures %.2f s; total %.2f s\n",
+                t_freq, t_stab, t_tune, njobs, t_sim, omp_get_max_threads(),
                 omp_get_max_threads() == 1 ? "thread" : "threads", run_sum, t_out,
                 seconds_since(&t0));
     if (incomplete) {

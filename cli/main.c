@@ -9,6 +9,7 @@
 #include "cli.h"
 
 /* The commands, in the order the help lists them. Add new ones here (and in cli.h). */
+extern const cli_command cli_cmd_tune; /* cli/cmd_tune.c */
 static const cli_command *const commands[] = {
     &cli_cmd_modes,
     &cli_cmd_simulate,
@@ -16,6 +17,7 @@ static const cli_command *const commands[] = {
     &cli_cmd_linearize,
     &cli_cmd_paper,
     &cli_cmd_sweep,
+    &cli_cmd_tune,
     &cli_cmd_keys,
     &cli_cmd_version,
 };

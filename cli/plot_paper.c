@@ -12,7 +12,9 @@
 /* The plot on the page (normalised coordinates); the legend goes below it, at the foot. */
 #define VP_X0 0.085
 #define VP_X1 0.97
-#define VP_Y0 0.27
+#define VP_Y0 0.27     /* with up to LEGEND_ROWS curves; each further one raises it LEGEND_ROW */
+#define LEGEND_ROWS 3
+#define LEGEND_ROW 0.045
 #define VP_Y1 0.88
 #define LEGEND_FOOT 0.03 /* page heights between the legend and the foot of the page */
 #define LEGEND_TEXT 0.68 /* legend text height, of the default (pllegend ignores plschr) */
@@ -20,7 +22,7 @@
 #define Y_MARGIN 1.10     /* y window: this times the largest |v| */
 #define CLAMP_WINDOWS 50  /* clipped curves: values beyond this many windows are pulled in */
 
-enum { COL_BACKGROUND, COL_AXES, COL_GRID, COL_ZERO, COL_DASHED, COL_SOLID, COL_OTHER, N_COLOURS };
+enum { COL_BACKGROUND, COL_AXES, COL_GRID, COL_ZERO, COL_DASHED, COL_SOLID, COL_OTHER, COL_TUNED, N_COLOURS };
 static const int palette[N_COLOURS][3] = {
     {255, 255, 255}, /* background */
     {0, 0, 0},       /* axes, text */
@@ -29,6 +31,7 @@ static const int palette[N_COLOURS][3] = {
     {0, 0, 0},       /* case 1: black, dashed, as in the paper */
     {0, 114, 178},   /* case 2: blue (Okabe & Ito) */
     {213, 94, 0},    /* further cases: vermillion */
+    {0, 158, 115},   /* tuned gains: bluish green (Okabe & Ito) */
 };
 
 /* Colour and PLplot line style (pllsty) of each style. */
@@ -38,6 +41,7 @@ static const struct {
     [PAPER_DASHED] = {COL_DASHED, 2},
     [PAPER_SOLID] = {COL_SOLID, 1},
     [PAPER_OTHER] = {COL_OTHER, 4},
+    [PAPER_TUNED] = {COL_TUNED, 1},
 };
 
 /* The y half-window [mm]: Y_MARGIN times the largest finite |v| of the curves not clipped (of
@@ -134,7 +138,8 @@ static void draw(const paper_figure *f, double ywin, PLFLT *x, PLFLT *y)
     plot_set_palette(palette, N_COLOURS);
     pladv(0);
     plschr(0, CHAR_SCALE);
-    plvpor(VP_X0, VP_X1, VP_Y0, VP_Y1);
+    plvpor(VP_X0, VP_X1,
+           VP_Y0 + LEGEND_ROW * (f->ncurves > LEGEND_ROWS ? f->ncurves - LEGEND_ROWS : 0), VP_Y1);
     plwind(0.0, t_end, -ywin, ywin);
 
     plcol0(COL_GRID);

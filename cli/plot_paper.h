@@ -18,7 +18,8 @@
 typedef enum paper_style {
     PAPER_DASHED = 0, /**< black, dashed (case 1 of the paper) */
     PAPER_SOLID,      /**< blue, solid (case 2) */
-    PAPER_OTHER       /**< vermillion, long dashes (a further case) */
+    PAPER_OTHER,      /**< vermillion, long dashes (a further case) */
+    PAPER_TUNED       /**< bluish green, solid (the gains of rotbeam tune) */
 } paper_style;
 
 typedef struct paper_curve {

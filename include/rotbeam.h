@@ -357,9 +357,12 @@ typedef struct rb_eigenvalue {
 typedef struct rb_stability rb_stability;
 
 /**
- * Linearises plant + (ideal) controllers about the steady spin at o->speed (the final speed of
- * a spin-up) and computes the closed-loop eigenvalues. A digital controller is analysed as its
- * ideal continuous limit (see docs/equations.md).
+ * Linearises plant + controllers about the steady spin at o->speed (the final speed of a
+ * spin-up) and computes the closed-loop eigenvalues. Ideal controllers: the eigenvalues lambda
+ * of the continuous loop. A digital controller (control.sample_time = T > 0): the eigenvalues z
+ * of the sampled-data loop's one-period map (zero-order hold, PPF filter discretised as in the
+ * simulation, delay), reported as lambda = ln(z) / T (frequencies folded into [0, pi/T]), so
+ * that Re lambda < 0 <=> |z| < 1 (see docs/equations.md).
  */
 rb_status rb_stability_compute(const rb_params *p, const rb_sim_options *o, rb_stability **out,
                                rb_error *err);
@@ -376,6 +379,8 @@ int rb_stability_least_damped(const rb_stability *s);
  * NaN when the hub is not a DOF.
  */
 double rb_stability_effective_inertia(const rb_stability *s);
+/** The sample time T of a sampled-data analysis (eigenvalues ln(z) / T), 0 for an ideal loop. */
+double rb_stability_sample_time(const rb_stability *s);
 
 /**
  * The largest MEF gain g3 in [0, g3_max] for which the ideal closed loop of o (all other gains as
@@ -404,6 +409,175 @@ const double *rb_plant_matrix(const rb_plant *pl, char which);
 const char *rb_plant_state_name(const rb_plant *pl, int i);
 const char *rb_plant_input_name(int i);
 const char *rb_plant_output_name(int i);
+
+
+/* ------------------------------------------------------------------------------------------ */
+/* Gain tuning (robust controller design over several speeds; NLopt inside)                   */
+/* ------------------------------------------------------------------------------------------ */
+
+/*
+ * rb_tune chooses controller gains that maximise the worst damping of the ideal closed loop over
+ * a list of hub speeds, subject to stability at every speed and to bounds on the gains, with a
+ * derivative-free optimiser of NLopt (COBYLA, BOBYQA or Sbplx) started from several points.
+ * The shape is NLopt's: create, set, prepare (resolves the default bounds and the start points),
+ * run; the gains are optimised in coordinates scaled to [0, 1] between their bounds.
+ *
+ *   objective RB_TUNE_DAMPING: min over the speeds of the least damping ratio -Re/|lambda| among
+ *       the K lowest-frequency non-rigid closed-loop eigenvalues (rb_stability; a conjugate pair
+ *       or a real eigenvalue counts as one; K = modes). Not over all eigenvalues: without
+ *       structural damping the high finite-element modes sit on the imaginary axis whatever the
+ *       gains. RB_TUNE_DECAY: min over the speeds of the smallest -Re(lambda) [1/s] among them.
+ *   constraint: at every speed and for every non-rigid eigenvalue (Re - 1e-9 w_ref)/|lambda|
+ *       <= 1e-7, the tolerance of the stability verdict (w_ref = 1/rb_params_time_scale); a
+ *       singular closed-loop mass matrix counts as violating it. COBYLA takes it as an NLopt
+ *       inequality constraint; BOBYQA and Sbplx (bounds only) get a penalty that makes any
+ *       infeasible point worse than every feasible one. The answer is re-checked with the
+ *       verdict of rb_stability at every speed.
+ *
+ * Tuning a mef.* gain analyses the loop with MEF on (hub free); tuning ppf.gain with PPF on; the
+ * other controller settings come from the options given to rb_tune_create.
+ *
+ * rb_tune_run_start and rb_tune_evaluate take a const handle and may run at the same time from
+ * several threads on one prepared handle; each start is deterministic, so a result does not
+ * depend on how the starts were spread over threads. The setters are not thread-safe.
+ */
+
+#define RB_TUNE_MAX_GAINS 4
+
+typedef enum rb_tune_gain {
+    RB_TUNE_MEF_G1 = 0,  /**< mef.g1 [N m/rad] */
+    RB_TUNE_MEF_G2 = 1,  /**< mef.g2 [N m s/rad] */
+    RB_TUNE_MEF_G3 = 2,  /**< mef.g3 [-] */
+    RB_TUNE_PPF_GAIN = 3 /**< ppf.gain [-] */
+} rb_tune_gain;
+
+/** "mef.g1", "mef.g2", "mef.g3", "ppf.gain"; NULL for other values. */
+const char *rb_tune_gain_name(rb_tune_gain g);
+/** The gain of a name as above; -1 when unknown. */
+int rb_tune_gain_from_name(const char *name);
+
+typedef enum rb_tune_objective {
+    RB_TUNE_DAMPING = 0, /**< worst damping ratio of the K lowest modes over the speeds */
+    RB_TUNE_DECAY = 1    /**< worst decay rate -Re(lambda) [1/s] of the K lowest modes */
+} rb_tune_objective;
+/** "damping", "decay"; NULL for other values. */
+const char *rb_tune_objective_name(rb_tune_objective o);
+
+typedef enum rb_tune_algorithm {
+    RB_TUNE_COBYLA = 0, /**< NLOPT_LN_COBYLA, stability as an inequality constraint (default) */
+    RB_TUNE_BOBYQA = 1, /**< NLOPT_LN_BOBYQA, stability by a penalty */
+    RB_TUNE_SBPLX = 2   /**< NLOPT_LN_SBPLX, stability by a penalty */
+} rb_tune_algorithm;
+/** "cobyla", "bobyqa", "sbplx"; NULL for other values. */
+const char *rb_tune_algorithm_name(rb_tune_algorithm a);
+
+/** Defaults of a new handle. */
+#define RB_TUNE_DEFAULT_MODES 3
+#define RB_TUNE_DEFAULT_STARTS 8
+#define RB_TUNE_DEFAULT_SEED 1ull
+#define RB_TUNE_DEFAULT_XTOL_REL 1e-6
+#define RB_TUNE_DEFAULT_MAX_EVALS 1000 /**< per start */
+
+typedef struct rb_tune rb_tune;
+
+/**
+ * A tuning problem on the system p with the options o (copied; o->speed is replaced by each
+ * speed of the list; the gains not tuned keep their values). No gains and no speeds yet;
+ * objective damping with K = 3, COBYLA, 8 starts, seed 1, xtol_rel 1e-6, 1000 evaluations per
+ * start.
+ */
+rb_status rb_tune_create(const rb_params *p, const rb_sim_options *o, rb_tune **out, rb_error *err);
+void rb_tune_destroy(rb_tune *t);
+
+/** Adds a gain to tune (each at most once), with default bounds until rb_tune_set_bounds. */
+rb_status rb_tune_add_gain(rb_tune *t, rb_tune_gain g, rb_error *err);
+/**
+ * Bounds of an added gain, lower < upper, both finite (ppf.gain: lower >= 0). NaN for either
+ * keeps that side's default. Defaults (resolved by rb_tune_prepare): lower 0; with
+ * J = I_h + I_b and w1 the largest first clamped in-plane frequency over the speeds, mef.g1
+ * upper 4 J w1^2, mef.g2 upper 4 J w1; mef.g3 upper 0.99 x the smallest over the speeds of the
+ * ideal-loop bound (I_h + I_b)/(C_v M^-1 C_v^T) - 1 (the g3 at which the effective hub inertia
+ * vanishes, from its Schur complement at g3 = 0 and 1); ppf.gain upper 0.99.
+ */
+rb_status rb_tune_set_bounds(rb_tune *t, rb_tune_gain g, double lower, double upper, rb_error *err);
+/** The speeds [rad/s] (copied; 1..100000 finite values). */
+rb_status rb_tune_set_speeds(rb_tune *t, const double *speeds, int n, rb_error *err);
+/** Objective and K = modes (1..1000). */
+rb_status rb_tune_set_objective(rb_tune *t, rb_tune_objective obj, int modes, rb_error *err);
+rb_status rb_tune_set_algorithm(rb_tune *t, rb_tune_algorithm a, rb_error *err);
+/**
+ * Number of starts (1..10000) and the seed of the start points: start 0 is the gains of the
+ * options clipped to the bounds, the others a Latin hypercube in the bounds drawn from the seed.
+ */
+rb_status rb_tune_set_starts(rb_tune *t, int starts, unsigned long long seed, rb_error *err);
+/** Stop a start when the scaled gains move by less than xtol_rel (0 < xtol_rel < 1; also used as
+ *  an absolute tolerance on the [0, 1] scale) or after max_evals (>= 1) evaluations. */
+rb_status rb_tune_set_stopping(rb_tune *t, double xtol_rel, int max_evals, rb_error *err);
+
+/** Resolves the default bounds and draws the start points. Needs at least one gain and speed.
+ *  A setter called afterwards makes the handle unprepared again. */
+rb_status rb_tune_prepare(rb_tune *t, rb_error *err);
+
+int rb_tune_gain_count(const rb_tune *t);
+/** Gain i (in the order added) and its bounds (resolved after rb_tune_prepare, else NaN for a
+ *  default side). */
+rb_status rb_tune_get_gain(const rb_tune *t, int i, rb_tune_gain *g, double *lower, double *upper);
+int rb_tune_speed_count(const rb_tune *t);
+int rb_tune_start_count(const rb_tune *t);
+/** The gains of start i (prepared handle). */
+rb_status rb_tune_start_point(const rb_tune *t, int i, double *gains);
+
+/** The closed loop at one speed for given gains. */
+typedef struct rb_tune_speed_eval {
+    double speed;      /**< [rad/s] */
+    double damping;    /**< least damping ratio among the K lowest non-rigid eigenvalues */
+    double decay;      /**< least -Re(lambda) [1/s] among them */
+    double frequency;  /**< |lambda| [rad/s] of the least damped of them */
+    int modes;         /**< how many were found (< K when the model has fewer) */
+    double max_ratio;  /**< max over all non-rigid eigenvalues of (Re - 1e-9 w_ref)/|lambda|
+                            (+inf: singular closed-loop mass matrix) */
+    rb_verdict verdict; /**< rb_stability_verdict (unstable for a singular mass matrix) */
+} rb_tune_speed_eval;
+
+/** The whole problem for given gains. */
+typedef struct rb_tune_eval {
+    double objective;   /**< min over the speeds of damping or decay (-inf when singular) */
+    double constraint;  /**< max over the speeds of max_ratio - 1e-7: <= 0 is feasible */
+    rb_verdict verdict; /**< the worst verdict over the speeds */
+} rb_tune_eval;
+
+/**
+ * Evaluates gains[rb_tune_gain_count] (in the order added) on a prepared handle exactly as the
+ * optimiser does: one rb_stability_compute per speed. per_speed (NULL allowed) receives
+ * rb_tune_speed_count entries.
+ */
+rb_status rb_tune_evaluate(const rb_tune *t, const double *gains, rb_tune_eval *ev,
+                           rb_tune_speed_eval *per_speed, rb_error *err);
+
+typedef struct rb_tune_result {
+    double gains[RB_TUNE_MAX_GAINS]; /**< the best feasible gains seen (in the order added) */
+    double objective;                /**< their objective */
+    rb_verdict verdict;              /**< worst verdict over the speeds at those gains */
+    int feasible;                    /**< a feasible point was found (verdict not unstable) */
+    int start;                       /**< the start it came from */
+    int evaluations;                 /**< of this start (rb_tune_run_start) or of all (run) */
+    int nlopt_result;                /**< the nlopt_result of nlopt_optimize for that start */
+    const char *nlopt_result_name;   /**< its name ("XTOL_REACHED"; static storage) */
+} rb_tune_result;
+
+/** Runs start i on a prepared handle (thread-safe on a const handle). A start that finds no
+ *  feasible point returns RB_OK with feasible = 0. */
+rb_status rb_tune_run_start(const rb_tune *t, int i, rb_tune_result *r, rb_error *err);
+/**
+ * The best of n start results (highest objective among the feasible, the lowest start index on
+ * a tie), re-checked with rb_tune_evaluate; evaluations is the sum. RB_ERR_NOCONV when no start
+ * found a point that is not unstable at every speed.
+ */
+rb_status rb_tune_pick(const rb_tune *t, const rb_tune_result *starts, int n, rb_tune_result *best,
+                       rb_error *err);
+/** prepare + every start in order + pick, serially; progress (NULL allowed) after each start. */
+rb_status rb_tune_run(rb_tune *t, rb_progress_fn progress, void *user, rb_tune_result *best,
+                      rb_error *err);
 
 #ifdef __cplusplus
 }

@@ -154,8 +154,8 @@ done
 for s in $SPEEDS; do
     h=$(head -n 1 "$dir/speed_$s.csv")
     case $s in
-    4.5) expect_eq "speed_$s.csv header" "$h" "t,tip_case1_mm,tip_case2_mm" ;;
-    *) expect_eq "speed_$s.csv header" "$h" "t,tip_case1_mm,tip_case2_mm,tip_case2b_mm" ;;
+    4.5) expect_eq "speed_$s.csv header" "$h" "t,tip_case1_mm,tip_case2_mm,tip_casetuned_mm" ;;
+    *) expect_eq "speed_$s.csv header" "$h" "t,tip_case1_mm,tip_case2_mm,tip_case2b_mm,tip_casetuned_mm" ;;
     esac
     expect_eq "speed_$s.csv rows" "$(tail -n +2 "$dir/speed_$s.csv" | grep -c .)" 4001
     expect_eq "speed_$s.csv first row" "$(sed -n 2p "$dir/speed_$s.csv" | cut -d, -f1-3)" "0,10,10"
@@ -163,6 +163,35 @@ for s in $SPEEDS; do
 done
 last2=$(tail -n 1 "$dir/speed_0.3.csv" | cut -d, -f3)
 expect_eq "speed_0.3.csv: diverged case 2 has an empty cell at 40 s" "$last2" ""
+
+# The tuned case (rotbeam tune of g1, g2, g3 at each speed): one comparison line per speed on
+# stdout and in README.txt; a 'tuned' row per speed in summary.csv that is stable or marginal,
+# with g3 below the effective-inertia bound ~24.7 of NOTES.md. At 4.5 rad/s the paper's gains
+# lie inside the default bounds and are the first start, so the tuned least damping of the 3
+# lowest modes cannot be below theirs (same column, same definition).
+expect_in "stdout: comparison block" "$out" "Paper's MEF gains against tuned ones"
+expect_in "README.txt: comparison block" "$(cat "$dir/README.txt")" "Paper's MEF gains against tuned ones"
+for s in $SPEEDS; do
+    line=$(grep -E "^  $s +rad/s: paper \(" <<<"$out")
+    if [ -n "$line" ] && grep -q "| tuned (" <<<"$line"; then pass; else
+        fail "$s rad/s: no comparison line 'paper (...) | tuned (...)' on stdout" "$line"
+    fi
+    v=$(summary_field "$s" tuned verdict)
+    if [ "$v" = stable ] || [ "$v" = marginal ]; then pass; else fail "$s rad/s tuned verdict '$v'"; fi
+    g3=$(summary_field "$s" tuned mef_g3)
+    if [ -n "$g3" ] && awk -v g="$g3" 'BEGIN { exit !(g >= 0 && g < 24.75) }'; then pass; else
+        fail "$s rad/s: tuned g3 '$g3' not within 0 .. the bound ~24.7"
+    fi
+    m=$(summary_field "$s" tuned max_abs_tip_30_40s_mm)
+    if [ -n "$m" ] && awk -v m="$m" 'BEGIN { exit !(m >= 0 && m <= 10) }'; then pass; else
+        fail "$s rad/s tuned: largest |tip| over 30-40 s '$m' mm, expected within the 10 mm pluck"
+    fi
+done
+zt=$(summary_field 4.5 tuned damping_ratio_lowest_modes)
+zp=$(summary_field 4.5 2 damping_ratio_lowest_modes)
+if [ -n "$zt" ] && [ -n "$zp" ] && awk -v a="$zt" -v b="$zp" 'BEGIN { exit !(a >= b && b > 0) }'; then pass; else
+    fail "4.5 rad/s: tuned least damping '$zt' below the paper's gains' '$zp'"
+fi
 
 # stdout says it plainly.
 expect_in "stdout: unstable" "$out" "UNSTABLE"

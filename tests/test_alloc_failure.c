@@ -423,6 +423,43 @@ static rb_status op_plant(digest *d, rb_error *err)
     return s;
 }
 
+/* (e) gain tuning: create, gains with default bounds (modal solve, Schur complements), prepare,
+   two short starts (stability analyses inside NLopt's callbacks), pick, evaluate */
+static rb_status op_tune(digest *d, rb_error *err)
+{
+    rb_params p;
+    small_params(&p, 3);
+    rb_sim_options o;
+    short_run(&o, RB_MODEL_SIMPLIFIED);
+    ppf_mef(&o);
+    static const double speeds[] = {0.3, 4.5};
+    rb_tune *t = NULL;
+    rb_tune_result r;
+    rb_status s = rb_tune_create(&p, &o, &t, err);
+    if (s == RB_OK) s = rb_tune_add_gain(t, RB_TUNE_MEF_G2, err);
+    if (s == RB_OK) s = rb_tune_add_gain(t, RB_TUNE_MEF_G3, err);
+    if (s == RB_OK) s = rb_tune_set_speeds(t, speeds, 2, err);
+    if (s == RB_OK) s = rb_tune_set_starts(t, 2, 5, err);
+    if (s == RB_OK) s = rb_tune_set_stopping(t, 1e-3, 6, err);
+    if (s == RB_OK) s = rb_tune_run(t, NULL, NULL, &r, err);
+    if (s == RB_OK) {
+        rb_tune_eval ev;
+        rb_tune_speed_eval se[2];
+        for (int k = 0; k < 2; k++) dg_double(d, r.gains[k]);
+        dg_double(d, r.objective);
+        dg_int(d, r.evaluations);
+        dg_int(d, r.verdict);
+        s = rb_tune_evaluate(t, r.gains, &ev, se, err);
+        if (s == RB_OK) {
+            dg_double(d, ev.objective);
+            dg_double(d, ev.constraint);
+            for (int k = 0; k < 2; k++) dg_double(d, se[k].damping);
+        }
+    }
+    rb_tune_destroy(t);
+    return s;
+}
+
 /* ---- the driver ---------------------------------------------------------------------------- */
 
 static void assert_one_line_message(const char *what, long k, const rb_error *err, rb_status s)
@@ -531,6 +568,7 @@ INJECT_TEST(op_sim_torque_table)
 INJECT_TEST(op_stability)
 INJECT_TEST(op_largest_g3)
 INJECT_TEST(op_plant)
+INJECT_TEST(op_tune)
 
 /* The wrappers themselves: counting, one failure, live blocks, untracked frees pass through. */
 static void test_wrappers(void **state)
@@ -578,6 +616,7 @@ int main(void)
         cmocka_unit_test(test_op_stability),
         cmocka_unit_test(test_op_largest_g3),
         cmocka_unit_test(test_op_plant),
+        cmocka_unit_test(test_op_tune),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,529 @@
+/*
+ * rotbeam tune: controller gains that maximise the worst closed-loop damping over a list of hub
+ * speeds, subject to stability at every speed (rb_tune, NLopt). The starts run in parallel
+ * (OpenMP); each start is deterministic and the best is picked in start order afterwards, so the
+ * output does not depend on the number of threads. Prints the tuned gains and, evaluated the same
+ * way, the model's own gains; -o writes the model with the tuned gains.
+ */
+#include <cblas.h> /* openblas_set_num_threads */
+#include <errno.h>
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "args.h"
+#include "atomic_file.h"
+#include "cli.h"
+#include "model_args.h"
+#include "progress.h"
+
+static const char usage[] =
+    "Usage: rotbeam tune [MODEL.ini] --gains LIST --speeds LIST [options]\n"
+    "\n"
+    "Finds controller gains that maximise the worst damping of the ideal closed loop\n"
+    "(the eigenvalues of 'rotbeam stability') over the given hub speeds, subject to\n"
+    "stability at every speed and to bounds, with NLopt's derivative-free optimisers\n"
+    "from several starts. Tuning a mef.* gain turns MEF on (hub free), ppf.gain PPF.\n"
+    "\n"
+    "Options (--opt VALUE and --opt=VALUE both work):\n"
+    "  --gains LIST        the gains to tune, comma-separated, each once: mef.g1,\n"
+    "                      mef.g2, mef.g3, ppf.gain (required)\n"
+    "  --speeds LIST       hub speeds [rad/s], >= 0, as for 'rotbeam modes' (required)\n"
+    "  --objective O       damping (default): min over the speeds of the least damping\n"
+    "                      ratio -Re/|lambda| of the K lowest non-rigid eigenvalues;\n"
+    "                      decay: the same with -Re(lambda) [1/s]\n"
+    "  --modes K           K, 1..1000 (default 3); a pair or a real eigenvalue is one\n"
+    "  --bounds KEY=LO:HI  bounds of a tuned gain (repeatable; LO or HI may be empty\n"
+    "                      for the default). Defaults: LO = 0; HI: mef.g1 4 J w1^2,\n"
+    "                      mef.g2 4 J w1 (J = I_h + I_b, w1 the first clamped\n"
+    "                      frequency, largest over the speeds), mef.g3 0.99 x the\n"
+    "                      ideal-loop bound (I_h + I_b)/(C_v M^-1 C_v^T) - 1,\n"
+    "                      ppf.gain 0.99\n"
+    "  --algorithm A       cobyla (default; stability as a constraint), bobyqa or\n"
+    "                      sbplx (stability as a penalty)\n"
+    "  --starts N          starts, 1..10000 (default 8): the model's gains clipped to\n"
+    "                      the bounds, then a Latin hypercube drawn from the seed\n"
+    "  --seed S            seed of the starts, 0..2^63 (default 1)\n"
+    "  --max-evals N       evaluations per start, 1..10000000 (default 1000)\n"
+    "  --xtol X            stop a start when the gains move by less than X of their\n"
+    "                      bound widths, 0 < X < 1 (default 1e-6)\n"
+    "  --threads N         starts run in parallel on N threads (default: OpenMP's);\n"
+    "                      the result does not depend on N\n"
+    "  --set SECTION.KEY=VALUE\n"
+    "                      override one model key after the file; repeatable\n"
+    "  -o, --output FILE   write the model with the tuned gains to FILE (a complete\n"
+    "                      model file that 'rotbeam stability FILE' reads)\n"
+    "  -h, --help          show this help\n"
+    "\n"
+    "Output: the problem and the bounds, the tuned gains and the objective, then per\n"
+    "speed the least damping ratio of the K lowest modes, its frequency and the verdict\n"
+    "for the tuned gains and for the model's own gains evaluated the same way. The\n"
+    "stability constraint is max Re(lambda)/|lambda| <= 1e-7 over every eigenvalue\n"
+    "(the 'unstable' verdict of 'rotbeam stability'); the tuned gains are re-checked.\n"
+    "One evaluation is one eigenvalue analysis per speed.\n"
+    "\n"
+    "Exit status: 0 done; 1 failed (model, no stable gains within the bounds, output\n"
+    "file); 2 bad command line.\n"
+    "\n"
+    "Example:\n"
+    "  rotbeam tune examples/paper_case2_4.5.ini --gains mef.g1,mef.g2,mef.g3 \\\n"
+    "      --speeds 0.3,1,3,4.5 -o tuned.ini\n";
+
+static int run(int argc, char **argv);
+
+const cli_command cli_cmd_tune = {"tune", run, "controller gains that maximise the closed-loop damping over speeds",
+                                  usage};
+
+typedef struct tune_args {
+    const char *model_path;
+    const char **sets;
+    int nsets;
+    const char *output;
+    const char *gains_text, *speeds_text;
+    const char **bounds;
+    int nbounds;
+    rb_tune_objective objective;
+    int modes;
+    rb_tune_algorithm algorithm;
+    int starts;
+    unsigned long long seed;
+    int max_evals;
+    double xtol;
+    int threads; /* 0: OpenMP's default */
+    /* parsed */
+    int ngains;
+    rb_tune_gain gain[RB_TUNE_MAX_GAINS];
+    double lo[RB_TUNE_MAX_GAINS], hi[RB_TUNE_MAX_GAINS]; /* NaN: default */
+    double *speeds;
+    int nspeeds;
+} tune_args;
+
+static int bad_value(const char *option, const char *value, const char *expected)
+{
+    return cli_usage_error("tune", "invalid value '%s' for %s: %s", value, option, expected);
+}
+
+static int parse(int argc, char **argv, tune_args *a)
+{
+    int options_done = 0;
+    a->sets = malloc((size_t)argc * sizeof *a->sets);
+    a->bounds = malloc((size_t)argc * sizeof *a->bounds);
+    if (!a->sets || !a->bounds)
+        return cli_fail("out of memory");
+    for (int i = 1; i < argc; i++) {
+        const char *arg = argv[i], *v = NULL;
+        int m = 0;
+        if (options_done || arg[0] != '-' || arg[1] == '\0') {
+            if (a->model_path)
+                return cli_usage_error("tune", "only one model file may be given ('%s', then '%s')",
+                                       a->model_path, arg);
+            a->model_path = arg;
+            continue;
+        }
+        if (strcmp(arg, "--") == 0) {
+            options_done = 1;
+            continue;
+        }
+        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
+            cli_print_usage(&cli_cmd_tune, stdout);
+            return CLI_EXIT_OK;
+        }
+        if ((m = args_match(argc, argv, &i, "--set", &v)) > 0)
+            a->sets[a->nsets++] = v;
+        else if (m == 0 && (m = args_match(argc, argv, &i, "--bounds", &v)) > 0)
+            a->bounds[a->nbounds++] = v;
+        else if (m == 0 && ((m = args_match(argc, argv, &i, "-o", &v)) > 0 ||
+                            (m == 0 && (m = args_match(argc, argv, &i, "--output", &v)) > 0)))
+            a->output = v;
+        else if (m == 0 && (m = args_match(argc, argv, &i, "--gains", &v)) > 0)
+            a->gains_text = v;
+        else if (m == 0 && (m = args_match(argc, argv, &i, "--speeds", &v)) > 0)
+            a->speeds_text = v;
+        else if (m == 0 && (m = args_match(argc, argv, &i, "--objective", &v)) > 0) {
+            static const char *const w[] = {"damping", "decay"};
+            int k = args_parse_choice(v, w, 2);
+            if (k < 0)
+                return bad_value("--objective", v, "expected damping or decay");
+            a->objective = (rb_tune_objective)k;
+        } else if (m == 0 && (m = args_match(argc, argv, &i, "--algorithm", &v)) > 0) {
+            static const char *const w[] = {"cobyla", "bobyqa", "sbplx"};
+            int k = args_parse_choice(v, w, 3);
+            if (k < 0)
+                return bad_value("--algorithm", v, "expected cobyla, bobyqa or sbplx");
+            a->algorithm = (rb_tune_algorithm)k;
+        } else if (m == 0 && (m = args_match(argc, argv, &i, "--modes", &v)) > 0) {
+            if (args_parse_int(v, 1, 1000, &a->modes) != 0)
+                return bad_value("--modes", v, "expected an integer 1..1000");
+        } else if (m == 0 && (m = args_match(argc, argv, &i, "--starts", &v)) > 0) {
+            if (args_parse_int(v, 1, 10000, &a->starts) != 0)
+                return bad_value("--starts", v, "expected an integer 1..10000");
+        } else if (m == 0 && (m = args_match(argc, argv, &i, "--max-evals", &v)) > 0) {
+            if (args_parse_int(v, 1, 10000000, &a->max_evals) != 0)
+                return bad_value("--max-evals", v, "expected an integer 1..10000000");
+        } else if (m == 0 && (m = args_match(argc, argv, &i, "--threads", &v)) > 0) {
+            if (args_parse_int(v, 1, 1024, &a->threads) != 0)
+                return bad_value("--threads", v, "expected an integer 1..1024");
+        } else if (m == 0 && (m = args_match(argc, argv, &i, "--xtol", &v)) > 0) {
+            if (args_parse_double(v, &a->xtol) != 0 || !(a->xtol > 0 && a->xtol < 1))
+                return bad_value("--xtol", v, "expected a number > 0 and < 1");
+        } else if (m == 0 && (m = args_match(argc, argv, &i, "--seed", &v)) > 0) {
+            char *end;
+            errno = 0;
+            unsigned long long s = strtoull(v, &end, 10);
+            if (!*v || *v < '0' || *v > '9' || *end || errno || s > (1ull << 63))
+                return bad_value("--seed", v, "expected an integer 0..2^63");
+            a->seed = s;
+        }
+        if (m < 0)
+            return cli_usage_error("tune", "option %s needs a value", arg);
+        if (m == 0)
+            return cli_usage_error("tune", "unknown option '%s'", arg);
+    }
+    return -1;
+}
+
+static int find_gain(const tune_args *a, rb_tune_gain g)
+{
+    for (int k = 0; k < a->ngains; k++)
+        if (a->gain[k] == g)
+            return k;
+    return -1;
+}
+
+static int validate(tune_args *a)
+{
+    char why[256];
+    static const char gains_expected[] =
+        "expected a comma list of mef.g1, mef.g2, mef.g3, ppf.gain (each at most once)";
+    for (int s = 0; s < a->nsets; s++)
+        if (model_args_check_set(a->sets[s]) != 0)
+            return bad_value("--set", a->sets[s], "expected SECTION.KEY=VALUE, e.g. motion.speed=0.3");
+    if (!a->gains_text)
+        return cli_usage_error("tune", "--gains is required: a comma list of mef.g1, mef.g2, mef.g3, ppf.gain");
+    if (!a->speeds_text)
+        return cli_usage_error("tune", "--speeds is required (hub speeds [rad/s], e.g. 0.3,1,3,4.5)");
+    {
+        const char *p = a->gains_text;
+        for (;;) {
+            const char *c = strchr(p, ',');
+            size_t n = c ? (size_t)(c - p) : strlen(p);
+            char name[32];
+            int g;
+            if (n == 0 || n >= sizeof name)
+                return bad_value("--gains", a->gains_text, gains_expected);
+            memcpy(name, p, n);
+            name[n] = '\0';
+            if ((g = rb_tune_gain_from_name(name)) < 0 || find_gain(a, (rb_tune_gain)g) >= 0 ||
+                a->ngains >= RB_TUNE_MAX_GAINS)
+                return bad_value("--gains", a->gains_text, gains_expected);
+            a->lo[a->ngains] = a->hi[a->ngains] = NAN;
+            a->gain[a->ngains++] = (rb_tune_gain)g;
+            if (!c)
+                break;
+            p = c + 1;
+        }
+    }
+    if (args_parse_speeds(a->speeds_text, ARGS_MAX_SPEEDS, &a->speeds, &a->nspeeds, why, sizeof why) != 0)
+        return bad_value("--speeds", a->speeds_text, why);
+    for (int b = 0; b < a->nbounds; b++) {
+        const char *t = a->bounds[b], *eq = strchr(t, '='), *colon = eq ? strchr(eq, ':') : NULL;
+        static const char expected[] = "expected KEY=LO:HI with KEY one of the --gains, finite numbers, "
+                                       "LO < HI (LO or HI may be empty: the default)";
+        char name[32], lo[64], hi[64];
+        int g, k;
+        if (!eq || !colon || (size_t)(eq - t) >= sizeof name || (size_t)(colon - eq - 1) >= sizeof lo ||
+            strlen(colon + 1) >= sizeof hi)
+            return bad_value("--bounds", t, expected);
+        memcpy(name, t, (size_t)(eq - t));
+        name[eq - t] = '\0';
+        memcpy(lo, eq + 1, (size_t)(colon - eq - 1));
+        lo[colon - eq - 1] = '\0';
+        strcpy(hi, colon + 1);
+        if ((g = rb_tune_gain_from_name(name)) < 0 || (k = find_gain(a, (rb_tune_gain)g)) < 0)
+            return bad_value("--bounds", t, expected);
+        if ((*lo && args_parse_double(lo, &a->lo[k]) != 0) || (*hi && args_parse_double(hi, &a->hi[k]) != 0))
+            return bad_value("--bounds", t, expected);
+        if (!*lo)
+            a->lo[k] = NAN;
+        if (!*hi)
+            a->hi[k] = NAN;
+        if (!isnan(a->lo[k]) && !isnan(a->hi[k]) && !(a->lo[k] < a->hi[k]))
+            return bad_value("--bounds", t, expected);
+        if (g == RB_TUNE_PPF_GAIN && a->lo[k] < 0)
+            return bad_value("--bounds", t, "ppf.gain: expected LO >= 0");
+    }
+    if (a->output && (!*a->output || strcmp(a->output, "-") == 0))
+        return bad_value("-o", a->output, "expected a file name");
+    return -1;
+}
+
+/* ---- the model file of -o ------------------------------------------------------------------------ */
+
+static const char *bool_word(int b) { return b ? "true" : "false"; }
+
+static void write_model(FILE *f, const tune_args *a, const model_args *m, const rb_sim_options *o)
+{
+    static const char *const profiles[] = {"constant", "spinup", "torque"};
+    const rb_params *p = &m->params;
+    const rb_control_options *c = &o->control;
+    fprintf(f, "; written by rotbeam %s tune: the model%s%s with the tuned gains", rb_version(),
+            a->model_path ? " " : "", a->model_path ? a->model_path : " (built-in defaults)");
+    if (a->nsets)
+        fprintf(f, " and %d --set", a->nsets);
+    fprintf(f, ";\n; every key written out. Tuned: ");
+    for (int k = 0; k < a->ngains; k++)
+        fprintf(f, "%s%s", k ? ", " : "", rb_tune_gain_name(a->gain[k]));
+    fprintf(f, " (speeds %s)\n", a->speeds_text);
+    if (o->torque_t)
+        fprintf(f, "; note: the torque table of motion.torque_file is not carried over\n");
+    fprintf(f, "\n[beam]\ndensity = %.17g\nyoungs_modulus = %.17g\narea = %.17g\nsecond_moment = %.17g\n"
+               "length = %.17g\ndamping_mass = %.17g\ndamping_stiffness = %.17g\n",
+            p->beam.density, p->beam.youngs_modulus, p->beam.area, p->beam.second_moment, p->beam.length,
+            c->damping_mass, c->damping_stiffness);
+    fprintf(f, "\n[hub]\ninertia = %.17g\nradius = %.17g\n\n[mesh]\nelements = %d\n", p->hub.inertia,
+            p->hub.radius, p->elements);
+    fprintf(f, "\n[model]\ntype = %s\n", model_args_type_name(o->model));
+    fprintf(f, "\n[motion]\nprofile = %s\nspeed = %.17g\nspinup_time = %.17g\ntorque = %.17g\n",
+            profiles[o->profile], o->speed, o->spinup_time, o->torque);
+    fprintf(f, "\n[initial]\ntip_deflection = %.17g\n", o->tip_deflection);
+    fprintf(f, "\n[solver]\nrtol = %.17g\natol = %.17g\nmax_steps = %ld\n", o->rtol, o->atol,
+            o->max_steps > 0 ? o->max_steps : 500000L);
+    fprintf(f, "\n[output]\nduration = %.17g\nstep = %.17g\n", o->duration, o->step);
+    fprintf(f, "\n[ppf]\nenabled = %s\ngain = %.17g\ndamping = %.17g\nfrequency = %.17g\npatch_length = %.17g\n",
+            bool_word(c->ppf_enabled), c->ppf_gain, c->ppf_damping, c->ppf_frequency, c->ppf_patch_length);
+    fprintf(f, "\n[mef]\nenabled = %s\ng1 = %.17g\ng2 = %.17g\ng3 = %.17g\n", bool_word(c->mef_enabled),
+            c->mef_g1, c->mef_g2, c->mef_g3);
+    fprintf(f, "\n[control]\nsample_time = %.17g\ndelay = %.17g\n", c->sample_time, c->delay);
+}
+
+/* ---- the work ---------------------------------------------------------------------------------- */
+
+typedef struct start_job {
+    rb_tune_result r;
+    rb_status st;
+    rb_error err;
+} start_job;
+
+static void print_gain_row(const char *label, const tune_args *a, const double *g)
+{
+    printf("  %-16s", label);
+    for (int k = 0; k < a->ngains; k++)
+        printf("  %s = %-12.6g", rb_tune_gain_name(a->gain[k]), g[k]);
+    printf("\n");
+}
+
+static int tune(tune_args *a)
+{
+    model_args m;
+    rb_error err = {RB_OK, ""};
+    rb_status st;
+    rb_tune *t = NULL;
+    start_job *jobs = NULL;
+    rb_tune_speed_eval *ev_t = NULL, *ev_m = NULL;
+    atomic_file *file = NULL;
+    char why[1200];
+    int rc = CLI_EXIT_FAILURE;
+    progress bar;
+
+    if ((st = model_args_load(&m, a->model_path, a->sets, a->nsets, &err)) != RB_OK)
+        return cli_fail_lib(st, &err);
+    if (a->output && !(file = atomic_file_open(a->output, why, sizeof why))) {
+        rc = cli_fail("%s", why);
+        goto done;
+    }
+    if ((st = rb_tune_create(&m.params, &m.options, &t, &err)) != RB_OK)
+        goto lib_fail;
+    for (int k = 0; k < a->ngains; k++) {
+        if ((st = rb_tune_add_gain(t, a->gain[k], &err)) != RB_OK)
+            goto lib_fail;
+        if ((!isnan(a->lo[k]) || !isnan(a->hi[k])) &&
+            (st = rb_tune_set_bounds(t, a->gain[k], a->lo[k], a->hi[k], &err)) != RB_OK)
+            goto lib_fail;
+    }
+    if ((st = rb_tune_set_speeds(t, a->speeds, a->nspeeds, &err)) != RB_OK ||
+        (st = rb_tune_set_objective(t, a->objective, a->modes, &err)) != RB_OK ||
+        (st = rb_tune_set_algorithm(t, a->algorithm, &err)) != RB_OK ||
+        (st = rb_tune_set_starts(t, a->starts, a->seed, &err)) != RB_OK ||
+        (st = rb_tune_set_stopping(t, a->xtol, a->max_evals, &err)) != RB_OK ||
+        (st = rb_tune_prepare(t, &err)) != RB_OK)
+        goto lib_fail;
+
+    jobs = calloc((size_t)a->starts, sizeof *jobs);
+    ev_t = calloc((size_t)a->nspeeds, sizeof *ev_t);
+    ev_m = calloc((size_t)a->nspeeds, sizeof *ev_m);
+    if (!jobs || !ev_t || !ev_m) {
+        rc = cli_fail("out of memory");
+        goto done;
+    }
+    openblas_set_num_threads(1); /* the parallelism is over the starts */
+    if (a->threads > 0)
+        omp_set_num_threads(a->threads);
+    progress_begin(&bar, "tune");
+    int done_starts = 0;
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int k = 0; k < a->starts; k++) {
+        jobs[k].err.status = RB_OK;
+        jobs[k].err.message[0] = '\0';
+        jobs[k].st = rb_tune_run_start(t, k, &jobs[k].r, &jobs[k].err);
+#pragma omp critical(rotbeam_tune_progress)
+        {
+            done_starts++;
+            progress_update(&bar, (double)done_starts / a->starts);
+        }
+    }
+    progress_end(&bar);
+    for (int k = 0; k < a->starts; k++) {
+        if (jobs[k].st != RB_OK) {
+            rc = cli_fail_lib(jobs[k].st, &jobs[k].err);
+            goto done;
+        }
+    }
+    rb_tune_result *results = malloc((size_t)a->starts * sizeof *results);
+    if (!results) {
+        rc = cli_fail("out of memory");
+        goto done;
+    }
+    for (int k = 0; k < a->starts; k++)
+        results[k] = jobs[k].r;
+    rb_tune_result best;
+    st = rb_tune_pick(t, results, a->starts, &best, &err);
+    free(results);
+    if (st != RB_OK)
+        goto lib_fail;
+
+    /* the model's own gains, evaluated the same way */
+    double own[RB_TUNE_MAX_GAINS];
+    for (int k = 0; k < a->ngains; k++) {
+        const rb_control_options *c = &m.options.control;
+        own[k] = a->gain[k] == RB_TUNE_MEF_G1   ? c->mef_g1
+                 : a->gain[k] == RB_TUNE_MEF_G2 ? c->mef_g2
+                 : a->gain[k] == RB_TUNE_MEF_G3 ? c->mef_g3
+                                                : c->ppf_gain;
+    }
+    rb_tune_eval et, em;
+    if ((st = rb_tune_evaluate(t, best.gains, &et, ev_t, &err)) != RB_OK ||
+        (st = rb_tune_evaluate(t, own, &em, ev_m, &err)) != RB_OK)
+        goto lib_fail;
+
+    /* the report */
+    rb_sim_options ot = m.options;
+    int any_mef = 0, any_ppf = 0;
+    for (int k = 0; k < a->ngains; k++) {
+        any_mef |= a->gain[k] != RB_TUNE_PPF_GAIN;
+        any_ppf |= a->gain[k] == RB_TUNE_PPF_GAIN;
+    }
+    if (any_mef)
+        ot.control.mef_enabled = 1;
+    if (any_ppf)
+        ot.control.ppf_enabled = 1;
+    const rb_control_options *c = &ot.control;
+    const char *unit = a->objective == RB_TUNE_DECAY ? " 1/s" : "";
+    printf("rotbeam tune: %d gain%s at %d speed%s (%s rad/s)\n", a->ngains, a->ngains > 1 ? "s" : "",
+           a->nspeeds, a->nspeeds > 1 ? "s" : "", a->speeds_text);
+    printf("model: %s, %d elements; PPF %s", model_args_type_name(ot.model), m.params.elements,
+           c->ppf_enabled ? "on" : "off");
+    if (c->ppf_enabled)
+        printf(" (filter %g rad/s, damping %g, patch 0 .. %g m)", c->ppf_frequency, c->ppf_damping,
+               c->ppf_patch_length);
+    printf("; MEF %s\n", c->mef_enabled ? "on (hub free)" : "off");
+    printf("objective: %s = min over the speeds of the least %s of the %d lowest non-rigid\n"
+           "  closed-loop eigenvalues; constraint: Re(lambda) <= 1e-7 |lambda| for every eigenvalue\n",
+           rb_tune_objective_name(a->objective),
+           a->objective == RB_TUNE_DECAY ? "decay rate -Re(lambda) [1/s]" : "damping ratio -Re/|lambda|",
+           a->modes);
+    printf("algorithm: %s, %d start%s (seed %llu), xtol %g, at most %d evaluations per start\n",
+           rb_tune_algorithm_name(a->algorithm), a->starts, a->starts > 1 ? "s" : "", a->seed, a->xtol,
+           a->max_evals);
+    printf("bounds:\n");
+    for (int k = 0; k < a->ngains; k++) {
+        double lo, hi;
+        rb_tune_get_gain(t, k, NULL, &lo, &hi);
+        printf("  %-9s %12.6g .. %-12.6g%s\n", rb_tune_gain_name(a->gain[k]), lo, hi,
+               isnan(a->lo[k]) && isnan(a->hi[k]) ? "  (default)"
+               : isnan(a->lo[k]) || isnan(a->hi[k]) ? "  (one side default)"
+                                                    : "");
+    }
+    printf("\n");
+    printf("tuned gains (start %d of %d, NLopt %s; %d evaluations in all):\n", best.start + 1, a->starts,
+           best.nlopt_result_name, best.evaluations);
+    print_gain_row("tuned", a, best.gains);
+    print_gain_row("model's gains", a, own);
+    printf("objective (%s): tuned %.6g%s, model's gains %.6g%s\n", rb_tune_objective_name(a->objective),
+           et.objective, unit, em.objective, unit);
+    printf("\n");
+    printf("  %13s | %-37s | %-37s\n", "", "tuned gains", "model's gains");
+    printf("  %13s | %10s %12s %12s  | %10s %12s %12s\n", "speed [rad/s]",
+           a->objective == RB_TUNE_DECAY ? "decay" : "zeta", "at [rad/s]", "verdict",
+           a->objective == RB_TUNE_DECAY ? "decay" : "zeta", "at [rad/s]", "verdict");
+    for (int s = 0; s < a->nspeeds; s++) {
+        const double ft = a->objective == RB_TUNE_DECAY ? ev_t[s].decay : ev_t[s].damping;
+        const double fm = a->objective == RB_TUNE_DECAY ? ev_m[s].decay : ev_m[s].damping;
+        printf("  %13g | %10.4g %12.5g %12s  | %10.4g %12.5g %12s\n", a->speeds[s], ft + 0.0, ev_t[s].frequency,
+               rb_verdict_name(ev_t[s].verdict), fm + 0.0, ev_m[s].frequency, rb_verdict_name(ev_m[s].verdict));
+    }
+    printf("  (zeta/decay: of the least damped of the %d lowest non-rigid eigenvalues; 'marginal':\n"
+           "  eigenvalues on the imaginary axis, e.g. undamped high modes or the rigid hub)\n",
+           a->modes);
+    printf("verdict with the tuned gains: %s at every speed\n",
+           et.verdict == RB_STABLE ? "stable" : "not unstable (stable or marginal)");
+
+    if (file) {
+        for (int k = 0; k < a->ngains; k++) {
+            switch (a->gain[k]) {
+            case RB_TUNE_MEF_G1: ot.control.mef_g1 = best.gains[k]; break;
+            case RB_TUNE_MEF_G2: ot.control.mef_g2 = best.gains[k]; break;
+            case RB_TUNE_MEF_G3: ot.control.mef_g3 = best.gains[k]; break;
+            case RB_TUNE_PPF_GAIN: ot.control.ppf_gain = best.gains[k]; break;
+            }
+        }
+        write_model(atomic_file_stream(file), a, &m, &ot);
+        rc = atomic_file_commit(file, why, sizeof why);
+        file = NULL;
+        if (rc != 0) {
+            rc = cli_fail("%s", why);
+            goto done;
+        }
+        printf("wrote %s\n", a->output);
+    }
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        rc = cli_fail("cannot write to standard output: %s", strerror(errno ? errno : EIO));
+        goto done;
+    }
+    rc = CLI_EXIT_OK;
+    goto done;
+lib_fail:
+    rc = cli_fail_lib(st, &err);
+done:
+    atomic_file_abort(file);
+    free(jobs);
+    free(ev_t);
+    free(ev_m);
+    rb_tune_destroy(t);
+    model_args_release(&m);
+    return rc;
+}
+
+static int run(int argc, char **argv)
+{
+    tune_args a;
+    int rc;
+    memset(&a, 0, sizeof a);
+    a.objective = RB_TUNE_DAMPING;
+    a.modes = RB_TUNE_DEFAULT_MODES;
+    a.algorithm = RB_TUNE_COBYLA;
+    a.starts = RB_TUNE_DEFAULT_STARTS;
+    a.seed = RB_TUNE_DEFAULT_SEED;
+    a.max_evals = RB_TUNE_DEFAULT_MAX_EVALS;
+    a.xtol = RB_TUNE_DEFAULT_XTOL_REL;
+    rc = parse(argc, argv, &a);
+    if (rc < 0)
+        rc = validate(&a);
+    if (rc < 0)
+        rc = tune(&a);
+    free(a.sets);
+    free(a.bounds);
+    free(a.speeds);
+    return rc;
+}
