@@ -43,12 +43,22 @@ static const char usage[] =
     "zeta = -Re/|lambda| (negative: a growing mode), a note (the rigid hub mode,\n"
     "the least damped mode). Then lines giving the least damped mode, the\n"
     "effective hub inertia of the ideal MEF loop (I_h + I_b - (1 + g3) C_v M^-1 C_v^T;\n"
-    "negative beyond the g3 limit), a note when control.sample_time > 0 (a digital\n"
-    "controller is analysed as its ideal continuous limit), for an unstable loop\n"
+    "negative beyond the g3 limit), a note when control.sample_time > 0 (see below),\n"
+    "for an unstable loop\n"
     "with MEF the largest g3 in [0, mef.g3] that keeps it stable (the other gains as\n"
     "given), and last a line 'verdict: stable', 'verdict: marginal' (eigenvalues on\n"
     "the imaginary axis within 1e-7 |lambda|, e.g. the undamped plant or the rigid\n"
     "hub, none to the right) or 'verdict: unstable'.\n"
+    "\n"
+    "A digital controller (control.sample_time = T > 0) gets a sampled-data\n"
+    "analysis of the loop that 'rotbeam simulate' runs: the plant over one period\n"
+    "with the zero-order-hold inputs, the PPF filter discretised as in the\n"
+    "simulation, the MEF law at the sampled state and accelerations, control.delay\n"
+    "as whole and fractional periods. Its eigenvalues z are shown as\n"
+    "lambda = ln(z)/T, so Re lambda < 0 means |z| < 1 and the columns read as for\n"
+    "an ideal loop; frequencies above the Nyquist frequency pi/T are folded into\n"
+    "[0, pi/T]. A digital loop can be unstable where the ideal one is not (hold\n"
+    "and delay lag; with g3, spill-over into the undamped high modes).\n"
     "\n"
     "CSV columns (a header line, then one row per eigenvalue with Im >= 0):\n"
     "  index              as in the table, from 1, by increasing |lambda|\n"
@@ -302,16 +312,11 @@ static void print_summary(const model_args *m, const stability_result *r)
     else
         printf("effective hub inertia: none (hub prescribed)\n");
 
-    if (o->control.sample_time > 0 && controller_enabled(o)) {
-        if (o->control.delay > 0)
-            printf("note: the digital controller (control.sample_time = %g s, control.delay = "
-                   "%g s) is analysed as its ideal continuous limit\n",
-                   o->control.sample_time, o->control.delay);
-        else
-            printf("note: the digital controller (control.sample_time = %g s) is analysed as "
-                   "its ideal continuous limit\n",
-                   o->control.sample_time);
-    }
+    if (o->control.sample_time > 0 && controller_enabled(o))
+        printf("note: digital controller, sampled-data analysis (control.sample_time = %g s, "
+               "control.delay = %g s): eigenvalues z of the one-period map shown as "
+               "lambda = ln(z)/T, frequencies folded into [0, %.6g rad/s]\n",
+               o->control.sample_time, o->control.delay, M_PI / o->control.sample_time);
 
     if (r->have_g3) {
         if (r->g3_status == 0)

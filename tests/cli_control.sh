@@ -120,7 +120,7 @@ if grep -qF "3 the linearised closed loop is unstable" <<<"$out"; then pass; els
 run stability --help
 expect_rc "stability --help" 0
 expect_out "stability --help" "--set" "--all" "-o" "verdict: unstable" "3 unstable" "damping_ratio" "rigid" \
-    "ideal continuous limit"
+    "sampled-data"
 run help stability
 expect_rc "help stability" 0
 run linearize --help
@@ -203,12 +203,18 @@ if [ -n "$inertia" ] && awk -v j="$inertia" 'BEGIN { exit !(j > 0) }'; then pass
     fail "case 2, g3 = 10: effective hub inertia '$inertia' not positive"
 fi
 
-# The same with a digital controller: analysed as its ideal limit, said so.
+# The same with a digital controller: the sampled-data loop, said so. At 1 kHz the g3 term
+# spills over into the undamped high modes (confirmed by simulation: tests/test_sampled.c);
 run stability "${CASE2[@]}" --set mef.g3=10 --set control.sample_time=0.001
-expect_rc "case 2, g3 = 10, sampled" 0
-expect_out "case 2, g3 = 10, sampled" "ideal continuous limit"
+expect_rc "case 2, g3 = 10, sampled" 3
+expect_out "case 2, g3 = 10, sampled" "sampled-data analysis"
+expect_verdict "case 2, g3 = 10, sampled" unstable
+# a little structural damping (b = 1e-5 s) is enough to absorb that spill-over
+run stability "${CASE2[@]}" --set mef.g3=10 --set control.sample_time=0.001 --set beam.damping_stiffness=1e-5
+expect_rc "case 2, g3 = 10, sampled, damped" 0
+expect_verdict "case 2, g3 = 10, sampled, damped" stable
 run stability "${CASE2[@]}" --set mef.g3=10
-if grep -q "ideal continuous limit" "$tmp/stdout"; then fail "ideal controller: a note about a digital one"; else pass; fi
+if grep -q "sampled-data" "$tmp/stdout"; then fail "ideal controller: a note about a digital one"; else pass; fi
 
 # ---- stability: PPF at rest ---------------------------------------------------------------------
 PPF0=(--set model.type=simplified --set motion.speed=0 --set ppf.enabled=true)

@@ -39,6 +39,12 @@ static void to_dense(const rb_dyn *d, const rb_bordered *S, double *out, double 
 
 rb_status rb_linear_create(const rb_params *p, const rb_sim_options *o, rb_linear **out, rb_error *err)
 {
+    return rb_linear_create_ex(p, o, 0, out, err);
+}
+
+rb_status rb_linear_create_ex(const rb_params *p, const rb_sim_options *o, int sampled, rb_linear **out,
+                              rb_error *err)
+{
     *out = NULL;
     rb_linear *l = calloc(1, sizeof *l);
     if (!l) return rb_error_set(err, RB_ERR_NOMEM, "out of memory");
@@ -48,8 +54,10 @@ rb_status rb_linear_create(const rb_params *p, const rb_sim_options *o, rb_linea
     l->o.torque_t = NULL;
     l->o.torque = 0.0;
     l->o.tip_deflection = 0.0;
-    l->o.control.sample_time = 0.0;
-    l->o.control.delay = 0.0;
+    if (!sampled) {
+        l->o.control.sample_time = 0.0;
+        l->o.control.delay = 0.0;
+    }
     rb_status st = rb_sim_options_check(&l->o, err);
     if (st == RB_OK) st = rb_params_check(p, err);
     if (st == RB_OK && o->control.ppf_enabled) {

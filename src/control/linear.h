@@ -21,6 +21,11 @@ typedef struct rb_linear {
 
 /** o is taken as is except: constant profile at o->speed, no pluck, ideal controllers. */
 rb_status rb_linear_create(const rb_params *p, const rb_sim_options *o, rb_linear **out, rb_error *err);
+/** The same, but with sampled != 0 a digital controller of o (control.sample_time > 0) is kept:
+    the residual then has the open-loop plant with the held inputs (rb_dyn.held_tau,
+    held_moment) and no filter DOF (see src/control/sampled_stability.c). */
+rb_status rb_linear_create_ex(const rb_params *p, const rb_sim_options *o, int sampled, rb_linear **out,
+                              rb_error *err);
 void rb_linear_destroy(rb_linear *l);
 
 /** rb_linear_solve_mass could not allocate its work space (LAPACKE's LAPACK_WORK_MEMORY_ERROR). */

@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "control/linear.h"
+#include "control/sampled.h"
 #include "core/error.h"
 
 #define RB_AXIS_TOL 1e-7
@@ -25,6 +26,7 @@ struct rb_stability {
     rb_verdict verdict;
     int least;
     double inertia;
+    double sample_time; /* > 0: the eigenvalues are ln(z) / T of the sampled-data loop */
 };
 
 const char *rb_verdict_name(rb_verdict v)
@@ -47,6 +49,7 @@ int rb_stability_count(const rb_stability *s) { return s->n; }
 rb_verdict rb_stability_verdict(const rb_stability *s) { return s->verdict; }
 int rb_stability_least_damped(const rb_stability *s) { return s->least; }
 double rb_stability_effective_inertia(const rb_stability *s) { return s->inertia; }
+double rb_stability_sample_time(const rb_stability *s) { return s->sample_time; }
 
 rb_status rb_stability_get(const rb_stability *s, int i, rb_eigenvalue *out)
 {
@@ -63,9 +66,28 @@ static int by_frequency(const void *a, const void *b)
     return (x->re > y->re) - (x->re < y->re);
 }
 
+/* sorts by frequency, sets the verdict and the least damped non-rigid eigenvalue */
+static void classify(rb_stability *s, double wref)
+{
+    qsort(s->ev, (size_t)s->n, sizeof *s->ev, by_frequency);
+    s->verdict = RB_STABLE;
+    s->least = -1;
+    for (int k = 0; k < s->n; k++) {
+        const rb_eigenvalue *e = &s->ev[k];
+        const double tol = RB_AXIS_TOL * e->frequency + 1e-9 * wref;
+        if (e->re > tol) s->verdict = RB_UNSTABLE;
+        else if (e->re >= -tol && s->verdict == RB_STABLE) s->verdict = RB_MARGINAL;
+        if (!e->rigid && (s->least < 0 || e->damping_ratio < s->ev[s->least].damping_ratio)) s->least = k;
+    }
+}
+
+static rb_status stability_sampled(const rb_params *p, const rb_sim_options *o, rb_stability **out, rb_error *err);
+
 rb_status rb_stability_compute(const rb_params *p, const rb_sim_options *o, rb_stability **out, rb_error *err)
 {
     *out = NULL;
+    if (o->control.sample_time > 0 && (o->control.ppf_enabled || o->control.mef_enabled))
+        return stability_sampled(p, o, out, err);
     rb_linear *l = NULL;
     rb_status st = rb_linear_create(p, o, &l, err);
     if (st != RB_OK) return st;
@@ -129,16 +151,7 @@ have:
         e->damping_ratio = e->frequency > 0 ? -re / e->frequency : 0.0;
         s->n++;
     }
-    qsort(s->ev, (size_t)s->n, sizeof *s->ev, by_frequency);
-    s->verdict = RB_STABLE;
-    s->least = -1;
-    for (int k = 0; k < s->n; k++) {
-        const rb_eigenvalue *e = &s->ev[k];
-        const double tol = RB_AXIS_TOL * e->frequency + 1e-9 * wref;
-        if (e->re > tol) s->verdict = RB_UNSTABLE;
-        else if (e->re >= -tol && s->verdict == RB_STABLE) s->verdict = RB_MARGINAL;
-        if (!e->rigid && (s->least < 0 || e->damping_ratio < s->ev[s->least].damping_ratio)) s->least = k;
-    }
+    classify(s, wref);
     s->inertia = l->hub_schur;
 done:
     free(MA);
@@ -151,6 +164,53 @@ done:
         rb_stability_destroy(s);
         return st;
     }
+    *out = s;
+    return RB_OK;
+}
+
+/*
+ * The digital loop: eigenvalues z of its one-period map (sampled_stability.c), reported as the
+ * equivalent continuous eigenvalues lambda = ln(z) / T (principal branch: frequencies folded into
+ * [0, pi/T]; |z| < 1 <=> Re lambda < 0), so that the verdict and damping ratios read as for the
+ * ideal loop. The effective hub inertia is that of the ideal loop (it bounds g3 there).
+ */
+static rb_status stability_sampled(const rb_params *p, const rb_sim_options *o, rb_stability **out, rb_error *err)
+{
+    const double T = o->control.sample_time, wref = 1.0 / rb_params_time_scale(p);
+    rb_linear *l = NULL;
+    rb_status st = rb_linear_create(p, o, &l, err);
+    if (st != RB_OK) return st;
+    const double inertia = l->hub_schur;
+    rb_linear_destroy(l);
+    int nz = 0;
+    double *zr = NULL, *zi = NULL;
+    st = rb_sampled_eigenvalues(p, o, &nz, &zr, &zi, err);
+    if (st != RB_OK) return st;
+    rb_stability *s = calloc(1, sizeof *s);
+    if (s) s->ev = malloc((size_t)nz * sizeof *s->ev);
+    if (!s || !s->ev) {
+        free(zr);
+        free(zi);
+        rb_stability_destroy(s);
+        return rb_error_set(err, RB_ERR_NOMEM, "out of memory");
+    }
+    for (int k = 0; k < nz; k++) {
+        if (zi[k] < 0) continue; /* one per conjugate pair */
+        const double mag = fmax(hypot(zr[k], zi[k]), 1e-300);
+        rb_eigenvalue *e = &s->ev[s->n];
+        e->re = log(mag) / T;
+        e->im = zi[k] == 0.0 && zr[k] > 0 ? 0.0 : atan2(zi[k], zr[k]) / T;
+        if (fabs(e->im) < 1e-12 * wref) e->im = 0.0;
+        e->frequency = hypot(e->re, e->im);
+        e->rigid = e->frequency < 1e-6 * wref;
+        e->damping_ratio = e->frequency > 0 ? -e->re / e->frequency : 0.0;
+        s->n++;
+    }
+    free(zr);
+    free(zi);
+    classify(s, wref);
+    s->inertia = inertia;
+    s->sample_time = T;
     *out = s;
     return RB_OK;
 }
