@@ -347,13 +347,15 @@ static rb_status op_sim_torque_table(digest *d, rb_error *err)
 }
 
 /* (d) stability and linearisation */
-static rb_status op_stability(digest *d, rb_error *err)
+static rb_status stability_digest(digest *d, rb_error *err, double sample_time, double delay)
 {
     rb_params p;
     small_params(&p, 4);
     rb_sim_options o;
     short_run(&o, RB_MODEL_SIMPLIFIED);
     ppf_mef(&o);
+    o.control.sample_time = sample_time;
+    o.control.delay = delay;
     rb_stability *st = NULL;
     rb_status s = rb_stability_compute(&p, &o, &st, err);
     if (s == RB_OK) {
@@ -375,6 +377,11 @@ static rb_status op_stability(digest *d, rb_error *err)
     rb_stability_destroy(st);
     return s;
 }
+
+static rb_status op_stability(digest *d, rb_error *err) { return stability_digest(d, err, 0.0, 0.0); }
+
+/* the sampled-data analysis of a digital loop, with a fractional delay */
+static rb_status op_stability_sampled(digest *d, rb_error *err) { return stability_digest(d, err, 0.01, 0.013); }
 
 static rb_status op_largest_g3(digest *d, rb_error *err)
 {
@@ -566,6 +573,7 @@ INJECT_TEST(op_sim_ppf_mef)
 INJECT_TEST(op_sim_digital)
 INJECT_TEST(op_sim_torque_table)
 INJECT_TEST(op_stability)
+INJECT_TEST(op_stability_sampled)
 INJECT_TEST(op_largest_g3)
 INJECT_TEST(op_plant)
 INJECT_TEST(op_tune)
@@ -614,6 +622,7 @@ int main(void)
         cmocka_unit_test(test_op_sim_digital),
         cmocka_unit_test(test_op_sim_torque_table),
         cmocka_unit_test(test_op_stability),
+        cmocka_unit_test(test_op_stability_sampled),
         cmocka_unit_test(test_op_largest_g3),
         cmocka_unit_test(test_op_plant),
         cmocka_unit_test(test_op_tune),
