@@ -8,8 +8,10 @@
  * plain Monte Carlo), all generated up front from the seed in the main thread, so that the rows
  * depend on the seed only (not on the machine or on --threads).
  *
- * The cases run in parallel (OpenMP). Finished rows wait in a bounded window and are written in
- * grid order as soon as every earlier case is done, so memory does not grow with the grid.
+ * The cases run in blocks of consecutive cases, the cases of a block in parallel (OpenMP); under
+ * mpirun the blocks are dealt out to the MPI ranks and rank 0 writes them in order (see "the
+ * study" below and sweep_mpi.h), so memory does not grow with the grid and the CSV is the same
+ * text whatever the number of threads and ranks. The simulation metrics are in sweep_metrics.c.
  */
 #include <cblas.h> /* openblas_set_num_threads */
 #include <errno.h>
@@ -27,15 +29,30 @@
 #include "csv.h"
 #include "model_args.h"
 #include "progress.h"
+#include "sweep_metrics.h"
+#include "sweep_mpi.h"
 
 #define MAX_OMEGA 20           /* omega1 .. omega20 */
 #define MAX_VALUES ARGS_MAX_SPEEDS /* values one --vary list may produce */
 #define MAX_CASES 100000000L   /* cases of the whole grid */
 #define MAX_SAMPLES 10000000L  /* --sample N */
 #define MAX_THREADS 4096
-#define WINDOW_PER_THREAD 64   /* finished rows that may wait for an earlier case, per thread */
+#define BLOCK_PER_THREAD 32    /* cases of one block, per thread of the widest rank */
+#define MIN_BLOCKS_PER_RANK 4  /* under MPI, smaller blocks when a study has fewer */
 #define LATE_FRACTION 0.75     /* tip_max_late: over the last 25 % of output.duration */
 
+#if defined(ROTBEAM_HAVE_MPI) && ROTBEAM_HAVE_MPI
+#define SWEEP_MPI_BUILD "This build has MPI support.\n"
+#else
+#define SWEEP_MPI_BUILD "This build has no MPI support (build with libopenmpi-dev installed).\n"
+#endif
+
+/* The help is longer than the 4095 characters C guarantees for a literal; gcc and clang take
+ * any length. */
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Woverlength-strings"
+#endif
 static const char usage[] =
     "Usage: rotbeam sweep [MODEL.ini] --vary KEY=LIST [--vary ...] --metrics LIST [options]\n"
     "       rotbeam sweep [MODEL.ini] --sample N [--seed S] [--design lhs|mc]\n"
@@ -74,20 +91,60 @@ static const char usage[] =
     "                                     non-rigid eigenvalue\n"
     "                       tip_max       largest |tip deflection| of the simulation [m]\n"
     "                       tip_max_late  the same over the last 25 % of output.duration\n"
+    "                       tip_max_window  the same over A <= t <= B (--window A:B)\n"
     "                       peak_torque   largest |hub torque| of the simulation [N m]\n"
+    "                       settling_time the first time t_s [s] from which |tip\n"
+    "                                     deflection| <= F |initial.tip_deflection|\n"
+    "                                     at every output sample up to the end,\n"
+    "                                     output.duration (F: --settle-fraction);\n"
+    "                                     with initial.tip_deflection = 0, F times\n"
+    "                                     the largest |tip deflection| of the run.\n"
+    "                                     Decided on the output samples: its\n"
+    "                                     resolution is output.step. inf when the\n"
+    "                                     last sample is still above (not settled)\n"
+    "                     (the simulation metrics come from one run of the case, as\n"
+    "                     'rotbeam simulate' would do it, sampled every output.step)\n"
+    "  --settle-fraction F  the settling threshold of settling_time, 0 < F < 1\n"
+    "                     (default 0.05)\n"
+    "  --window A:B       the time window of tip_max_window [s], 0 <= A < B; needed\n"
+    "                     by that metric. B > output.duration, or no output sample\n"
+    "                     inside [A, B], makes that case an error row\n"
     "  --set SECTION.KEY=VALUE\n"
     "                     override one model key after the file (before the case's\n"
     "                     values); repeatable, applied in order\n"
     "  -o, --output FILE  write the CSV to FILE instead of stdout ('-': stdout); the\n"
     "                     file appears only when complete\n"
-    "  --threads N        cases computed at the same time, 1..4096 (default: all cores)\n"
+    "  --threads N        cases computed at the same time (per MPI rank), 1..4096\n"
+    "                     (default: OMP_NUM_THREADS, else the cores this process may\n"
+    "                     run on; under MPI at most the node's cores divided among\n"
+    "                     the node's ranks)\n"
     "  -h, --help         show this help\n"
     "\n"
     "CSV columns: case (from 1, in grid or sample order), the varied keys (the drawn\n"
     "values with --sample), the metrics in the\n"
     "order given, and error (empty, or the case's one-line error message; the\n"
     "metrics it could not compute are then empty). The rows do not depend on\n"
-    "--threads.\n"
+    "--threads or on the number of MPI ranks.\n"
+    "\n"
+    "MPI: 'mpirun -np P rotbeam sweep ...' (the same binary and arguments) spreads\n"
+    "the cases over P ranks, each computing on its own --threads threads (P ranks x\n"
+    "threads in all; with -np 2 on a 2-core machine mpirun binds each rank to one\n"
+    "core, so 1 thread each). Rank 0 writes the one CSV, byte for byte the one of the\n"
+    "serial run. MPI starts only when a launcher started the process\n"
+    "(OMPI_COMM_WORLD_SIZE, PMIX_RANK or PMI_SIZE set); a build without MPI refuses\n"
+    "to run under a launcher. Every rank reads the model file (give a path all\n"
+    "nodes see); only rank 0 writes the output and prints. The cases go in blocks\n"
+    "of at most 32 x threads consecutive cases (fewer when a rank would get fewer\n"
+    "than 4 blocks), block b to rank b mod P, so memory does not grow with the\n"
+    "number of cases. As root, OpenMPI needs\n"
+    "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 (or\n"
+    "--allow-run-as-root); more ranks than cores need --oversubscribe.\n"
+    SWEEP_MPI_BUILD
+    "\n"
+    "On a terminal a progress bar (cases done, rate, time left) is drawn on stderr\n"
+    "(under mpirun by rank 0, when the job runs from a terminal);\n"
+    "at the end a line on stderr gives the cases, the failed ones, the wall time,\n"
+    "the ranks and threads and the rate.\n"
     "\n"
     "Exit status: 0 the study ran (also when cases failed), 1 failed (model file,\n"
     "unknown --vary key, output file), 2 bad command line.\n"
@@ -98,7 +155,16 @@ static const char usage[] =
     "      --vary 'motion.speed=normal(1,0.1)' --metrics omega1\n"
     "  rotbeam sweep --set model.type=simplified --set motion.speed=0.3 \\\n"
     "      --set ppf.enabled=true --set mef.enabled=true --set mef.g1=90 \\\n"
-    "      --set mef.g2=30 --vary mef.g3=0:5:40 --metrics verdict,least_damping\n";
+    "      --set mef.g2=30 --vary mef.g3=0:5:40 --metrics verdict,least_damping\n"
+    "  mpirun -np 4 rotbeam sweep --set model.type=simplified \\\n"
+    "      --set mesh.elements=10 --set initial.tip_deflection=0.01 \\\n"
+    "      --set beam.damping_mass=1 \\\n"
+    "      --vary motion.speed=0:0.5:4.5 --metrics tip_max,settling_time -o study.csv\n"
+    "  rotbeam sweep --set initial.tip_deflection=0.01 --vary motion.speed=1,3 \\\n"
+    "      --metrics tip_max_window --window 2:5 --set output.duration=5\n";
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
 
 static int run(int argc, char **argv);
 
@@ -113,7 +179,9 @@ typedef enum metric_kind {
     METRIC_LEAST_DAMPING,
     METRIC_TIP_MAX,
     METRIC_TIP_MAX_LATE,
-    METRIC_PEAK_TORQUE
+    METRIC_PEAK_TORQUE,
+    METRIC_SETTLING_TIME,
+    METRIC_TIP_MAX_WINDOW
 } metric_kind;
 
 typedef struct metric {
@@ -146,6 +214,7 @@ typedef struct sweep_args {
     const char *output; /* NULL or "-": stdout */
     const char *threads_text;
     const char *sample_text, *seed_text, *design_text;
+    const char *settle_text, *window_text;
     /* validated */
     long nsample; /* 0: the grid */
     uint64_t seed;
@@ -154,9 +223,12 @@ typedef struct sweep_args {
     metric *metrics;
     int nmetrics;
     int omega_count; /* largest omega K asked for (0: none) */
-    int need_stability, need_sim;
+    int need_stability, need_sim, need_settle, need_window;
+    double settle_fraction;    /* settling_time: F */
+    double window_a, window_b; /* tip_max_window: [A, B] */
     long ncases;
     int threads;
+    int default_threads; /* --threads when not given (set before validate) */
 } sweep_args;
 
 static int bad_value(const char *option, const char *value, const char *expected)
@@ -201,7 +273,8 @@ static int parse(int argc, char **argv, sweep_args *a)
                 {"--metrics", &a->metrics_text}, {"-o", &a->output},
                 {"--output", &a->output},        {"--threads", &a->threads_text},
                 {"--sample", &a->sample_text},   {"--seed", &a->seed_text},
-                {"--design", &a->design_text},
+                {"--design", &a->design_text},   {"--settle-fraction", &a->settle_text},
+                {"--window", &a->window_text},
             };
             for (size_t k = 0; k < sizeof table / sizeof table[0] && !m; k++)
                 if ((m = args_match(argc, argv, &i, table[k].name, &value)) != 0)
@@ -394,6 +467,12 @@ static int parse_metrics(sweep_args *a)
         } else if (strcmp(item, "peak_torque") == 0) {
             m->kind = METRIC_PEAK_TORQUE;
             a->need_sim = 1;
+        } else if (strcmp(item, "settling_time") == 0) {
+            m->kind = METRIC_SETTLING_TIME;
+            a->need_sim = a->need_settle = 1;
+        } else if (strcmp(item, "tip_max_window") == 0) {
+            m->kind = METRIC_TIP_MAX_WINDOW;
+            a->need_sim = a->need_window = 1;
         } else if (strncmp(item, "omega", 5) == 0 && item[5] != '+' && item[5] != '-' &&
                    args_parse_int(item + 5, 1, MAX_OMEGA, &k) == 0) {
             m->kind = METRIC_OMEGA;
@@ -403,7 +482,8 @@ static int parse_metrics(sweep_args *a)
         } else {
             int rc = cli_usage_error("sweep",
                                      "unknown metric '%s' in --metrics; known: omega1 .. omega%d, "
-                                     "verdict, least_damping, tip_max, tip_max_late, peak_torque",
+                                     "verdict, least_damping, tip_max, tip_max_late, tip_max_window, "
+                                     "peak_torque, settling_time",
                                      item, MAX_OMEGA);
             free(item);
             return rc;
@@ -661,6 +741,24 @@ static int draw_samples(sweep_args *a)
     return 0;
 }
 
+/* Parses "A:B" (finite, 0 <= A < B). Returns 0 or -1. */
+static int parse_window(const char *text, double *a, double *b)
+{
+    const char *colon = strchr(text, ':');
+    char *first;
+    int rc;
+
+    if (!colon || strchr(colon + 1, ':'))
+        return -1;
+    if (!(first = dup_trimmed(text, (size_t)(colon - text))))
+        return -1;
+    rc = args_parse_double(first, a) != 0 || args_parse_double(colon + 1, b) != 0 ? -1 : 0;
+    free(first);
+    if (rc == 0 && !(*a >= 0 && *a < *b))
+        rc = -1;
+    return rc;
+}
+
 /* Checks every option value (the keys' existence is checked later, by the model). */
 static int validate(sweep_args *a)
 {
@@ -679,7 +777,7 @@ static int validate(sweep_args *a)
         if (args_parse_int(a->threads_text, 1, MAX_THREADS, &a->threads) != 0)
             return bad_value("--threads", a->threads_text, "expected an integer from 1 to 4096");
     } else {
-        a->threads = omp_get_max_threads();
+        a->threads = a->default_threads > 0 ? a->default_threads : omp_get_max_threads();
     }
     if (a->sample_text) {
         int n;
@@ -709,6 +807,24 @@ static int validate(sweep_args *a)
     }
     if ((rc = parse_metrics(a)) >= 0)
         return rc;
+    a->settle_fraction = 0.05;
+    if (a->settle_text) {
+        if (!a->need_settle)
+            return cli_usage_error("sweep", "--settle-fraction needs the metric settling_time");
+        if (args_parse_double(a->settle_text, &a->settle_fraction) != 0 ||
+            !(a->settle_fraction > 0 && a->settle_fraction < 1))
+            return bad_value("--settle-fraction", a->settle_text,
+                             "expected a number F with 0 < F < 1, e.g. 0.05");
+    }
+    if (a->window_text) {
+        if (!a->need_window)
+            return cli_usage_error("sweep", "--window needs the metric tip_max_window");
+        if (parse_window(a->window_text, &a->window_a, &a->window_b) != 0)
+            return bad_value("--window", a->window_text,
+                             "expected A:B, two finite times in seconds with 0 <= A < B");
+    } else if (a->need_window) {
+        return cli_usage_error("sweep", "the metric tip_max_window needs --window A:B");
+    }
 
     if (!(a->vary = calloc((size_t)a->nvary, sizeof *a->vary)))
         return cli_fail("out of memory");
@@ -795,25 +911,9 @@ typedef struct case_result {
     double omega[MAX_OMEGA];
     rb_verdict verdict;
     double least_damping;
-    double tip_max, tip_max_late, peak_torque;
+    double tip_max, tip_max_late, peak_torque, settling_time, tip_max_window;
     rb_error err; /* status RB_OK: no error */
 } case_result;
-
-typedef struct sim_peaks {
-    double late_from; /* [s] */
-    double tip_max, tip_max_late, peak_torque;
-} sim_peaks;
-
-static int on_sample(void *user, const rb_sample *s)
-{
-    sim_peaks *p = user;
-    double tip = fabs(s->tip_deflection), torque = fabs(s->hub_torque);
-    p->tip_max = fmax(p->tip_max, tip);
-    if (s->t >= p->late_from)
-        p->tip_max_late = fmax(p->tip_max_late, tip);
-    p->peak_torque = fmax(p->peak_torque, torque);
-    return 0;
-}
 
 /* The assignment "key=value" of grid value (or draw) j of v into a new string (NULL: no
  * memory). */
@@ -919,18 +1019,51 @@ static void compute_case(const sweep_args *a, long c, case_result *r)
     }
     if (a->need_sim) {
         rb_sim *sim = NULL;
-        sim_peaks p = {LATE_FRACTION * m.options.duration - 1e-9 * m.options.step, 0, 0, 0};
+        sweep_sim_metrics p;
+        double tol = 1e-9 * m.options.step;
+
+        if (a->need_window && !(a->window_b <= m.options.duration + tol)) {
+            r->err.status = RB_ERR_INVALID;
+            snprintf(r->err.message, sizeof r->err.message,
+                     "tip_max_window: --window %s ends after output.duration = %g s (B must "
+                     "be at most output.duration)",
+                     a->window_text, m.options.duration);
+            goto done;
+        }
+        sweep_sim_metrics_init(&p, LATE_FRACTION * m.options.duration - tol, tol);
+        p.want_window = a->need_window;
+        p.window_a = a->window_a;
+        p.window_b = a->window_b;
+        p.want_settle = a->need_settle;
+        p.settle_fraction = a->settle_fraction;
+        p.settle_ref = fabs(m.options.tip_deflection);
         st = rb_sim_create(&m.params, &m.options, &sim, &err);
         if (st == RB_OK)
-            st = rb_sim_run(sim, on_sample, &p, NULL, NULL, &err);
+            st = rb_sim_run(sim, sweep_sim_metrics_sample, &p, NULL, NULL, &err);
         rb_sim_destroy(sim);
+        if (p.nomem) {
+            st = RB_ERR_NOMEM;
+            snprintf(err.message, sizeof err.message, "out of memory");
+        }
+        if (st == RB_OK && a->need_window && p.window_samples == 0) {
+            st = RB_ERR_INVALID;
+            snprintf(err.message, sizeof err.message,
+                     "tip_max_window: no output sample in --window %s (output.step = %g s)",
+                     a->window_text, m.options.step);
+        }
         if (st != RB_OK) {
+            sweep_sim_metrics_release(&p);
             set_error(r, st, &err);
             goto done;
         }
         r->tip_max = p.tip_max;
         r->tip_max_late = p.tip_max_late;
         r->peak_torque = p.peak_torque;
+        r->tip_max_window = p.tip_max_window;
+        r->settling_time =
+            a->need_settle ? sweep_output_time(sweep_sim_metrics_settling_time(&p), m.options.step)
+                           : 0;
+        sweep_sim_metrics_release(&p);
         r->have_sim = 1;
     }
 
@@ -1022,6 +1155,14 @@ static void write_row(FILE *out, const sweep_args *a, long c, const case_result 
             if (r->have_sim)
                 text = csv_double(buf, r->peak_torque);
             break;
+        case METRIC_SETTLING_TIME:
+            if (r->have_sim)
+                text = csv_double(buf, r->settling_time);
+            break;
+        case METRIC_TIP_MAX_WINDOW:
+            if (r->have_sim)
+                text = csv_double(buf, r->tip_max_window);
+            break;
         }
         putc(',', out);
         fputs(text, out);
@@ -1034,14 +1175,15 @@ static void write_row(FILE *out, const sweep_args *a, long c, const case_result 
 
 /* ---- the study ------------------------------------------------------------------------------ */
 
-/* The finished rows waiting for the earlier cases: slot c % window holds case c. */
-typedef struct window {
-    long size;
-    case_result *rows;
-    unsigned char *done;
-    long next; /* the first case not yet written */
-    long finished;
-} window;
+/*
+ * The distribution. The cases are cut into blocks of `block` consecutive cases; block b belongs
+ * to rank b % P. Every rank computes its blocks in order, the cases of a block in parallel
+ * (OpenMP), and formats the block's rows. Rank 0 writes the blocks in order: its own as it
+ * computes them, the others' as it receives them (one message of text per block). A worker sends
+ * a block only after its previous one was received (MPI_Issend, then MPI_Wait before the next),
+ * so every rank holds O(block) rows and text whatever the number of cases. With one rank (no
+ * MPI) this is the serial study, and the rows are the same text in the same order either way.
+ */
 
 /* Checks every varied key with one assignment on a scratch model. Returns 0 or an exit status. */
 static int check_keys(const sweep_args *a)
@@ -1069,17 +1211,12 @@ static int check_keys(const sweep_args *a)
     return rc;
 }
 
-static int sweep(sweep_args *a)
+/* Rank 0 before the study: the model file and --set list once (their mistakes are the study's,
+ * not each case's), the varied keys, the output file. Returns -1 (go on) or an exit status. */
+static int prepare(const sweep_args *a, atomic_file **file, FILE **out)
 {
-    atomic_file *file = NULL;
-    FILE *out = stdout;
-    window w;
-    progress bar;
     char why[512];
-    int rc, write_failed = 0;
-
-    memset(&w, 0, sizeof w);
-    /* The model file and --set list once, so that their mistakes are the study's, not each case's. */
+    int rc;
     {
         rb_error err = {RB_OK, ""};
         rb_model *model = NULL;
@@ -1094,89 +1231,219 @@ static int sweep(sweep_args *a)
     }
     if ((rc = check_keys(a)) != 0)
         return rc;
-
+    *out = stdout;
     if (a->output && strcmp(a->output, "-") != 0) {
-        if (!(file = atomic_file_open(a->output, why, sizeof why)))
+        if (!(*file = atomic_file_open(a->output, why, sizeof why)))
             return cli_fail("%s", why);
-        out = atomic_file_stream(file);
+        *out = atomic_file_stream(*file);
     }
+    return -1;
+}
 
-    w.size = (long)a->threads * WINDOW_PER_THREAD;
-    if (w.size > a->ncases)
-        w.size = a->ncases;
-    w.rows = calloc((size_t)w.size, sizeof *w.rows);
-    w.done = calloc((size_t)w.size, 1);
-    if (!w.rows || !w.done) {
-        rc = cli_fail("out of memory");
+/* What rank 0 shows while the study runs. */
+typedef struct study_progress {
+    progress bar;
+    long done, total;
+} study_progress;
+
+/* Computes cases first .. first + count - 1 into rows[] on the rank's threads; counts them on
+ * sp (rank 0) as they finish. Returns the number of failed cases. */
+static long compute_block(const sweep_args *a, long first, long count, case_result *rows,
+                          study_progress *sp)
+{
+    long failed = 0;
+
+#pragma omp parallel for schedule(dynamic) num_threads(a->threads) reduction(+ : failed)
+    for (long i = 0; i < count; i++) {
+        compute_case(a, first + i, &rows[i]);
+        failed += rows[i].err.status != RB_OK;
+        if (sp) {
+#pragma omp critical(rotbeam_sweep_progress)
+            progress_update_count(&sp->bar, ++sp->done, sp->total, "cases");
+        }
+    }
+    return failed;
+}
+
+/* The rows of a block as one malloc'd text (NULL without memory). */
+static char *format_block(const sweep_args *a, long first, long count, const case_result *rows,
+                          size_t *len)
+{
+    char *text = NULL;
+    FILE *f = open_memstream(&text, len);
+    if (!f)
+        return NULL;
+    for (long i = 0; i < count; i++)
+        write_row(f, a, first + i, &rows[i]);
+    if (fclose(f) != 0) {
+        free(text);
+        return NULL;
+    }
+    return text;
+}
+
+static double seconds_since(const struct timespec *t0)
+{
+    struct timespec now;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    return (double)(now.tv_sec - t0->tv_sec) + 1e-9 * (double)(now.tv_nsec - t0->tv_nsec);
+}
+
+/* Every rank calls this (also when its command line was wrong, status >= 0): the start is agreed
+ * on before any case runs, so that no rank waits for one that has stopped. */
+static int sweep(sweep_args *a, const sweep_comm *comm, int status)
+{
+    atomic_file *file = NULL;
+    FILE *out = NULL;
+    study_progress sp;
+    sweep_sender *sender = NULL;
+    case_result *rows = NULL;
+    char *inbox = NULL, why[512];
+    size_t inbox_cap = 0;
+    long block, nblocks, failed = 0;
+    int rc, v[4], write_failed = 0, root = comm->rank == 0;
+    struct timespec t0;
+
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    if (status < 0 && root)
+        status = prepare(a, &file, &out);
+    if (status < 0 && (!(rows = calloc((size_t)a->threads * BLOCK_PER_THREAD, sizeof *rows)) ||
+                       (!root && !(sender = sweep_sender_create(comm)))))
+        status = cli_fail("out of memory");
+    /* v: rank 0's status, the worst status, the largest and (negated) smallest thread count */
+    v[0] = root ? status : -1;
+    v[1] = status;
+    v[2] = status < 0 ? a->threads : 0;
+    v[3] = status < 0 ? -a->threads : -MAX_THREADS;
+    sweep_comm_allreduce_max(comm, v, 4);
+    if (v[1] >= 0) {
+        rc = v[0] >= 0 ? v[0] : CLI_EXIT_FAILURE;
+        if (root && v[0] < 0)
+            cli_fail("another MPI rank could not start the study (exit status %d); nothing "
+                     "was written", v[1]);
         goto done;
     }
+    /* One block size for all ranks: BLOCK_PER_THREAD cases per thread of the widest rank (the
+     * narrower ranks grow their rows to it); on several ranks smaller, down to one case per
+     * thread, so that a small study still gives every rank MIN_BLOCKS_PER_RANK blocks. */
+    block = (long)v[2] * BLOCK_PER_THREAD;
+    if (comm->size > 1) {
+        long even = (a->ncases + (long)MIN_BLOCKS_PER_RANK * comm->size - 1) /
+                    ((long)MIN_BLOCKS_PER_RANK * comm->size);
+        if (even < block)
+            block = even > v[2] ? even : v[2];
+    }
+    if (block > (long)a->threads * BLOCK_PER_THREAD) {
+        case_result *r = realloc(rows, (size_t)block * sizeof *rows);
+        if (!r) {
+            cli_fail("out of memory");
+            sweep_comm_abort(comm, CLI_EXIT_FAILURE);
+        }
+        rows = r;
+    }
+    nblocks = (a->ncases + block - 1) / block;
 
     openblas_set_num_threads(1); /* the parallelism is over the cases */
-    write_header(out, a);
-    progress_begin(&bar, "sweep");
-
-#pragma omp parallel for schedule(dynamic) num_threads(a->threads)
-    for (long c = 0; c < a->ncases; c++) {
-        case_result r;
-        int room = 0;
-
-        /* Wait for room in the window. The earlier cases are all handed out already (dynamic
-         * schedules in order) and none of them waits, so this ends. */
-        for (;;) {
-            long next;
-#pragma omp atomic read
-            next = w.next;
-            if ((room = c < next + w.size) != 0)
-                break;
-            nanosleep(&(struct timespec){0, 1000000}, NULL);
-        }
-        compute_case(a, c, &r);
-#pragma omp critical(rotbeam_sweep_window)
-        {
-            w.rows[c % w.size] = r;
-            w.done[c % w.size] = 1;
-            w.finished++;
-            while (w.next < a->ncases && w.done[w.next % w.size]) {
-                write_row(out, a, w.next, &w.rows[w.next % w.size]);
-                w.done[w.next % w.size] = 0;
-#pragma omp atomic update
-                w.next++;
+    sp.done = 0;
+    sp.total = a->ncases;
+    if (root) {
+        write_header(out, a);
+        progress_begin(&sp.bar, "sweep");
+        if (sweep_comm_terminal(comm))
+            sp.bar.enabled = 1; /* mpirun forwards rank 0's stderr to the terminal */
+    }
+    for (long b = 0; b < nblocks; b++) {
+        long first = b * block, count = a->ncases - first < block ? a->ncases - first : block;
+        int owner = (int)(b % comm->size), tag = sweep_comm_block_tag(b);
+        if (owner == comm->rank) {
+            failed += compute_block(a, first, count, rows, root ? &sp : NULL);
+            if (root) {
+                for (long i = 0; i < count; i++)
+                    write_row(out, a, first + i, &rows[i]);
+            } else {
+                size_t len = 0;
+                char *text = format_block(a, first, count, rows, &len);
+                if (!text) {
+                    fprintf(stderr, "rotbeam: rank %d: out of memory\n", comm->rank);
+                    sweep_comm_abort(comm, CLI_EXIT_FAILURE);
+                }
+                sweep_sender_send(sender, text, len, tag);
             }
-            progress_update(&bar, (double)w.finished / (double)a->ncases);
+        } else if (root) {
+            size_t len = 0;
+            if (sweep_comm_recv(comm, owner, tag, &inbox, &inbox_cap, &len) != 0) {
+                atomic_file_abort(file);
+                cli_fail("out of memory");
+                sweep_comm_abort(comm, CLI_EXIT_FAILURE);
+            }
+            fwrite(inbox, 1, len, out);
+            sp.done += count;
+            progress_update_count(&sp.bar, sp.done, sp.total, "cases");
         }
     }
-    progress_end(&bar);
+    sweep_sender_destroy(sender); /* waits for the last block to be received */
+    sender = NULL;
+    failed = sweep_comm_sum_long(comm, failed);
 
-    if (ferror(out) || (!file && fflush(stdout) != 0))
-        write_failed = 1;
-    if (file) {
-        rc = atomic_file_commit(file, why, sizeof why);
-        file = NULL;
-        rc = rc != 0 ? cli_fail("%s", why) : CLI_EXIT_OK;
-    } else if (write_failed) {
-        rc = cli_fail("cannot write to standard output: %s", strerror(errno ? errno : EIO));
-    } else {
-        rc = CLI_EXIT_OK;
+    rc = CLI_EXIT_OK;
+    if (root) {
+        double wall = seconds_since(&t0);
+        progress_end(&sp.bar);
+        if (ferror(out) || (!file && fflush(stdout) != 0))
+            write_failed = 1;
+        if (file) {
+            rc = atomic_file_commit(file, why, sizeof why);
+            file = NULL;
+            rc = rc != 0 ? cli_fail("%s", why) : CLI_EXIT_OK;
+        } else if (write_failed) {
+            rc = cli_fail("cannot write to standard output: %s", strerror(errno ? errno : EIO));
+        }
+        if (rc == CLI_EXIT_OK) {
+            char threads[32];
+            if (-v[3] == v[2])
+                snprintf(threads, sizeof threads, "%d thread%s", v[2], v[2] == 1 ? "" : "s");
+            else
+                snprintf(threads, sizeof threads, "%d to %d threads", -v[3], v[2]);
+            fprintf(stderr,
+                    "rotbeam sweep: %ld case%s (%ld failed) in %.3f s wall, %d MPI rank%s x %s, "
+                    "%.4g cases/s\n",
+                    a->ncases, a->ncases == 1 ? "" : "s", failed, wall, comm->size,
+                    comm->size == 1 ? "" : "s", threads,
+                    wall > 0 ? (double)a->ncases / wall : 0.0);
+        }
     }
+    sweep_comm_bcast_int(comm, &rc); /* every rank exits with rank 0's status */
 
 done:
+    sweep_sender_destroy(sender);
     atomic_file_abort(file);
-    free(w.rows);
-    free(w.done);
+    free(rows);
+    free(inbox);
     return rc;
 }
 
 static int run(int argc, char **argv)
 {
     sweep_args a;
+    sweep_comm comm;
+    char why[512];
     int rc;
 
+    if (sweep_comm_start(&comm, why, sizeof why) != 0) {
+        if (sweep_mpi_launcher_rank0())
+            cli_fail("sweep: %s", why);
+        return CLI_EXIT_FAILURE;
+    }
     memset(&a, 0, sizeof a);
+    a.default_threads = sweep_comm_default_threads(&comm);
+    if (comm.rank != 0) /* the same command line as rank 0: its mistakes are told once */
+        sweep_comm_silence(&comm, 1);
     rc = parse(argc, argv, &a);
     if (rc < 0)
         rc = validate(&a);
-    if (rc < 0)
-        rc = sweep(&a);
+    sweep_comm_silence(&comm, 0);
+    rc = sweep(&a, &comm, rc);
     args_free(&a);
+    sweep_comm_finish(&comm);
     return rc;
 }

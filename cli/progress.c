@@ -49,9 +49,10 @@ void progress_begin(progress *p, const char *label)
     clock_gettime(CLOCK_MONOTONIC, &p->start);
 }
 
-void progress_update(progress *p, double fraction)
+/* Draws the bar at fraction; with total > 0 also "done/total unit" and the rate. */
+static void draw(progress *p, double fraction, long done, long total, const char *unit)
 {
-    char elapsed[32], left[32], tail[96], line[512];
+    char elapsed[32], left[32], tail[192], line[512];
     double t;
     int width, bar, filled, len;
 
@@ -68,8 +69,14 @@ void progress_update(progress *p, double fraction)
         fraction = 1;
     format_duration(elapsed, sizeof elapsed, t);
     format_duration(left, sizeof left, fraction > 0 ? t * (1 - fraction) / fraction : NAN);
-    snprintf(tail, sizeof tail, " %3d%%  %s elapsed  %s left", (int)floor(100 * fraction), elapsed,
-             left);
+    if (total > 0) {
+        double rate = t > 0 ? (double)done / t : 0;
+        snprintf(tail, sizeof tail, " %3d%%  %ld/%ld %s  %.3g/s  %s elapsed  %s left",
+                 (int)floor(100 * fraction), done, total, unit, rate, elapsed, left);
+    } else {
+        snprintf(tail, sizeof tail, " %3d%%  %s elapsed  %s left", (int)floor(100 * fraction),
+                 elapsed, left);
+    }
 
     width = terminal_width() - 1; /* never touch the last column: some terminals wrap there */
     if (width > (int)sizeof line - 1)
@@ -92,6 +99,16 @@ void progress_update(progress *p, double fraction)
     fprintf(stderr, "\r%.*s%*s", len, line, p->drawn_width > len ? p->drawn_width - len : 0, "");
     fflush(stderr);
     p->drawn_width = len > p->drawn_width ? len : p->drawn_width;
+}
+
+void progress_update(progress *p, double fraction)
+{
+    draw(p, fraction, 0, 0, "");
+}
+
+void progress_update_count(progress *p, long done, long total, const char *unit)
+{
+    draw(p, total > 0 ? (double)done / (double)total : 0, done, total, unit);
 }
 
 void progress_end(progress *p)

@@ -29,6 +29,13 @@ void progress_begin(progress *p, const char *label);
 /** Reports the fraction done, in [0,1]. */
 void progress_update(progress *p, double fraction);
 
+/**
+ * Reports done of total items (total > 0); the line also shows the count and the rate:
+ *     sweep [#####...............]  25%  500/2000 cases  163/s  0:03 elapsed  0:09 left
+ * `unit` ("cases") must outlive the call.
+ */
+void progress_update_count(progress *p, long done, long total, const char *unit);
+
 /** Clears the line if anything was drawn. */
 void progress_end(progress *p);
 

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Tests of `rotbeam sweep`: grid order, omega1 against `rotbeam modes`, independence of the
 # thread count, failing cases, an unknown --vary key, --sample (Latin hypercube, Monte Carlo), the
-# verdict of the paper's 0.3 rad/s gains.
+# verdict of the paper's 0.3 rad/s gains; verdict and least damping against `rotbeam stability`,
+# the simulation metrics (tip_max, peak_torque, settling_time, tip_max_window) against values
+# computed here from `rotbeam simulate` runs of the same cases; settling times of a decay known
+# in closed form; the progress bar and the summary line. (MPI: tests/cli_sweep_mpi.sh.)
 # Usage: bash tests/cli_sweep.sh <path-to-rotbeam> <tests/data dir>
 # Prints one line per failure and a closing "N passed, M failed"; exits 1 on any failure.
 set -u
@@ -250,6 +253,153 @@ v1=$(printf '%s\n' "$out" | sed -n 2p | cut -d, -f3)
 v2=$(printf '%s\n' "$out" | sed -n 3p | cut -d, -f3)
 case $v1 in stable | marginal) pass ;; *) fail "g3 = 10: verdict '$v1'" ;; esac
 expect_eq "g3 = 30 verdict" "$v2" unstable
+
+
+# ---- the rows equal individual runs of the same cases -----------------------------------------
+# Four cases that differ in speed and MEF gain g3 (PPF + MEF, some beam damping, 8 elements, 2 s).
+# verdict and least damping against `rotbeam stability` (its printed precision, zeta %.4g);
+# tip_max, peak_torque, settling_time and tip_max_window against values computed here with awk
+# from `rotbeam simulate -o` of the same --set list. One BLAS thread, as inside the sweep.
+
+export OPENBLAS_NUM_THREADS=1
+BASE=(--set model.type=simplified --set mesh.elements=8 --set ppf.enabled=true --set mef.enabled=true
+      --set mef.g1=15 --set mef.g2=15 --set beam.damping_mass=0.5 --set beam.damping_stiffness=1e-4
+      --set initial.tip_deflection=0.01 --set output.duration=2 --set output.step=0.01)
+run sweep "${BASE[@]}" --vary motion.speed=0.5,2 --vary mef.g3=0,8 --settle-fraction 0.5 \
+    --window 0.5:1.5 --metrics verdict,least_damping,tip_max,peak_torque,settling_time,tip_max_window \
+    -o "$tmp/same.csv"
+expect_rc "same cases: sweep" 0
+expect_eq "same cases: header" "$(head -n 1 "$tmp/same.csv")" \
+    "case,motion.speed,mef.g3,verdict,least_damping,tip_max,peak_torque,settling_time,tip_max_window,error"
+expect_eq "same cases: rows" "$(tail -n +2 "$tmp/same.csv" | wc -l | tr -d ' ')" 4
+# simulation metrics of a simulate CSV: tip_max peak_torque settling_time(F, |tip0|) window max
+sim_metrics() { # FILE F REF A B
+    awk -F, -v F="$2" -v ref="$3" -v A="$4" -v B="$5" '
+        NR == 1 { next }
+        { t = $1 + 0; v = $2 < 0 ? -$2 : $2 + 0; q = $7 < 0 ? -$7 : $7 + 0
+          if (v > tip) tip = v; if (q > tq) tq = q
+          if (t >= A - 1e-12 && t <= B + 1e-12 && v > w) w = v
+          if (above) { settle = t; above = 0 }
+          if (v > F * ref) above = 1
+          if (NR == 2 && !above) settle = t }
+        END { printf "%.17g %.17g %s %.17g\n", tip, tq, above ? "inf" : sprintf("%.17g", settle), w }' "$1"
+}
+verdicts=""
+while IFS=, read -r n speed g3 verdict zeta tipmax torque settle win error; do
+    [ "$n" = case ] && continue
+    verdicts="$verdicts$verdict "
+    expect_eq "case $n: no error" "$error" ""
+    run stability "${BASE[@]}" --set "motion.speed=$speed" --set "mef.g3=$g3"
+    ref_v=$(printf '%s\n' "$out" | sed -n 's/^verdict: //p')
+    ref_z=$(printf '%s\n' "$out" | sed -n 's/^least damped: .*zeta = \([^,]*\),.*/\1/p')
+    expect_eq "case $n: verdict against stability" "$verdict" "$ref_v"
+    expect_eq "case $n: least damping against stability" "$(awk -v z="$zeta" 'BEGIN { printf "%.4g", z }')" "$ref_z"
+    run simulate "${BASE[@]}" --set "motion.speed=$speed" --set "mef.g3=$g3" -o "$tmp/run$n.csv"
+    expect_rc "case $n: simulate" 0
+    read -r r_tip r_torque r_settle r_win <<<"$(sim_metrics "$tmp/run$n.csv" 0.5 0.01 0.5 1.5)"
+    if close "$tipmax" "$r_tip"; then pass; else fail "case $n: tip_max $tipmax, simulate gives $r_tip"; fi
+    if close "$torque" "$r_torque"; then pass; else fail "case $n: peak_torque $torque, simulate gives $r_torque"; fi
+    if close "$win" "$r_win"; then pass; else fail "case $n: tip_max_window $win, simulate gives $r_win"; fi
+    if [ "$settle" = inf ] && [ "$r_settle" = inf ] || close "$settle" "$r_settle"; then pass; else
+        fail "case $n: settling_time $settle, simulate gives $r_settle"; fi
+    # the window is a part of the run, and the run starts at the pluck
+    if awk -v w="$win" -v m="$tipmax" 'BEGIN { exit !(w > 0 && w < m && m >= 0.01) }'; then pass; else
+        fail "case $n: tip_max_window $win not inside (0, tip_max $tipmax)"; fi
+done <"$tmp/same.csv"
+# the cases differ (the run starts at the pluck, so tip_max is 0.01 in all of them)
+for f in 5 7 8 9; do
+    if [ "$(tail -n +2 "$tmp/same.csv" | cut -d, -f$f | sort -u | wc -l | tr -d ' ')" = 4 ]; then pass; else
+        fail "same cases: column $f is not different in the four cases" "$(cat "$tmp/same.csv")"; fi
+done
+
+# ---- settling time of a known decay ------------------------------------------------------------
+# Mass-proportional damping C = a M damps every mode of the beam at rest by exp(-a t / 2): the tip
+# of a static pluck oscillates under the envelope 0.01 exp(-a t / 2) (the pluck is nearly all
+# first mode). With a = 2 the envelope crosses F * 0.01 at ln(1/F); the last excursion above the
+# threshold ends within half a first-mode period (2 pi / 5.2 s / 2 = 0.6 s) before that.
+# A "first time below" (t of the first zero crossing, about 0.3 s) fails this.
+DECAY=(--set model.type=simplified --set mesh.elements=8 --set motion.speed=0 --set beam.damping_mass=2
+       --set initial.tip_deflection=0.01 --set output.duration=6)
+for F in 0.05 0.2; do
+    run sweep "${DECAY[@]}" --vary mesh.elements=8 --metrics settling_time,tip_max --settle-fraction "$F"
+    expect_rc "decay F = $F" 0
+    ts=$(printf '%s\n' "$out" | sed -n 2p | cut -d, -f3)
+    if awk -v t="$ts" -v F="$F" 'BEGIN { e = log(1 / F); exit !(t + 0 > e - 0.65 && t + 0 <= e + 0.02) }'; then
+        pass; else fail "decay F = $F: settling_time $ts, expected in (ln(1/F) - 0.65, ln(1/F)]"; fi
+done
+# the default fraction is 0.05
+run sweep "${DECAY[@]}" --vary mesh.elements=8 --metrics settling_time
+d1=$(printf '%s\n' "$out" | sed -n 2p | cut -d, -f3)
+run sweep "${DECAY[@]}" --vary mesh.elements=8 --metrics settling_time --settle-fraction 0.05
+expect_eq "default --settle-fraction" "$d1" "$(printf '%s\n' "$out" | sed -n 2p | cut -d, -f3)"
+# not settled by the end: inf
+run sweep "${DECAY[@]}" --set output.duration=1 --vary mesh.elements=8 --metrics settling_time
+expect_eq "not settled: inf" "$(printf '%s\n' "$out" | sed -n 2p)" "1,8,inf,"
+# no pluck: the threshold is F times the peak of the run (a spin-up excites the beam, which then
+# decays); against the same rule applied here to the simulate output
+SPIN=(--set model.type=simplified --set mesh.elements=8 --set motion.profile=spinup --set motion.speed=3
+      --set motion.spinup_time=1 --set beam.damping_mass=2 --set output.duration=6)
+run sweep "${SPIN[@]}" --vary mesh.elements=8 --metrics settling_time,tip_max --settle-fraction 0.1
+expect_rc "spin-up settling" 0
+ts=$(printf '%s\n' "$out" | sed -n 2p | cut -d, -f3)
+peak=$(printf '%s\n' "$out" | sed -n 2p | cut -d, -f4)
+run simulate "${SPIN[@]}" -o "$tmp/spin.csv"
+read -r r_tip _ r_settle _ <<<"$(sim_metrics "$tmp/spin.csv" 0.1 "$peak" 0 1)"
+if close "$peak" "$r_tip" && close "$ts" "$r_settle" && awk -v t="$ts" 'BEGIN { exit !(t > 1 && t < 6) }'; then
+    pass; else fail "spin-up settling_time $ts (peak $peak), simulate gives $r_settle (peak $r_tip)"; fi
+
+# ---- mistakes of the new metrics ---------------------------------------------------------------
+run sweep --vary motion.speed=1 --metrics tip_max_window
+expect_rc "tip_max_window without --window" 2
+expect_err "tip_max_window without --window" "--window"
+for bad in 1 2:1 1:1 -1:2 a:2 1:2:3 1:inf ""; do
+    run sweep --vary motion.speed=1 --metrics tip_max_window --window "$bad"
+    expect_rc "--window '$bad'" 2
+    expect_err "--window '$bad'" "--window" "0 <= A < B"
+done
+run sweep --vary motion.speed=1 --metrics tip_max --window 0:1
+expect_rc "--window without tip_max_window" 2
+expect_err "--window without tip_max_window" "tip_max_window"
+for bad in 0 1 -0.1 1.5 x nan; do
+    run sweep --vary motion.speed=1 --metrics settling_time --settle-fraction "$bad"
+    expect_rc "--settle-fraction $bad" 2
+    expect_err "--settle-fraction $bad" "--settle-fraction" "0 < F < 1"
+done
+run sweep --vary motion.speed=1 --metrics tip_max --settle-fraction 0.1
+expect_rc "--settle-fraction without settling_time" 2
+expect_err "--settle-fraction without settling_time" "settling_time"
+# B beyond output.duration of a case: that case's row gives the error, the other is computed
+run sweep --set model.type=simplified --set mesh.elements=4 --set initial.tip_deflection=0.01 \
+    --vary output.duration=2,0.5 --metrics tip_max_window,tip_max --window 0.2:1
+expect_rc "window beyond a case's duration" 0
+case $(printf '%s\n' "$out" | sed -n 2p) in 1,2,0.*,0.01,) pass ;; *) fail "window case 1: '$(printf '%s\n' "$out" | sed -n 2p)'" ;; esac
+case $(printf '%s\n' "$out" | sed -n 3p) in 2,0.5,,,*--window*output.duration*) pass ;;
+*) fail "window case 2: '$(printf '%s\n' "$out" | sed -n 3p)'" ;; esac
+# a window between two output samples
+run sweep --set model.type=simplified --set mesh.elements=4 --set initial.tip_deflection=0.01 \
+    --set output.duration=1 --vary output.step=0.1 --metrics tip_max_window --window 0.31:0.39
+case $(printf '%s\n' "$out" | sed -n 2p) in 1,0.1,,*"no output sample"*) pass ;;
+*) fail "window without a sample: '$(printf '%s\n' "$out" | sed -n 2p)'" ;; esac
+# the help's examples of the new metrics run
+run sweep --set initial.tip_deflection=0.01 --vary motion.speed=1,3 --set mesh.elements=6 \
+    --metrics tip_max_window --window 2:5 --set output.duration=5
+expect_rc "help example: tip_max_window" 0
+expect_eq "help example: no errors" "$(printf '%s\n' "$out" | tail -n +2 | cut -d, -f4 | tr -d '\n')" ""
+
+# ---- the summary line; the progress bar on a terminal ---------------------------------------------
+run sweep --vary beam.length=1,-1 --metrics omega1 --threads 2
+expect_err "summary line" "rotbeam sweep: 2 cases (1 failed) in " "1 MPI rank x 2 threads" "cases/s"
+if command -v script >/dev/null 2>&1; then
+    # script(1) gives the tool a terminal; 400 stability cases at 30 elements take over 0.5 s
+    timeout 120 script -qec "$bin sweep --set model.type=simplified --set mesh.elements=30 \
+        --vary motion.speed=0:0.01:3.99 --metrics verdict --threads 1 -o $tmp/tty.csv" \
+        "$tmp/typescript" </dev/null >/dev/null 2>&1
+    rc=$?
+    expect_rc "progress bar run" 0
+    if grep -aq 'sweep \[#*\.*\] *[0-9]*%  [0-9]*/400 cases  [0-9.e+]*/s  .* elapsed  .* left' "$tmp/typescript"; then
+        pass; else fail "no progress bar with cases, rate and time left on a terminal" \
+        "$(tr '\r' '\n' <"$tmp/typescript" | head -n 5)"; fi
+fi
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
