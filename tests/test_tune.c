@@ -605,7 +605,9 @@ static void test_determinism_threads(void **state)
     /* start 0 is the options' gains (inside the default bounds here) */
     double g0[3];
     ok(rb_tune_start_point(t, 0, g0), &e);
-    assert_true(g0[0] == 90 && g0[1] == 30);
+    /* (through the [0, 1] scale of the bounds: equal up to round-off) */
+    check_close("start 0: mef.g1 of the options", g0[0], 90.0, 1e-14);
+    check_close("start 0: mef.g2 of the options", g0[1], 30.0, 1e-14);
     check_close("start 0: ppf.gain clipped to the default upper bound 0.99", g0[2], 0.99, 1e-15);
     rb_tune_result serial[4], par[4], best1, best2;
     for (int k = 0; k < 4; k++) ok(rb_tune_run_start(t, k, &serial[k], &e), &e);
