@@ -227,6 +227,7 @@ static int validate(tune_args *a)
     }
     if (args_parse_speeds(a->speeds_text, ARGS_MAX_SPEEDS, &a->speeds, &a->nspeeds, why, sizeof why) != 0)
         return bad_value("--speeds", a->speeds_text, why);
+    int bounded[RB_TUNE_MAX_GAINS] = {0};
     for (int b = 0; b < a->nbounds; b++) {
         const char *t = a->bounds[b], *eq = strchr(t, '='), *colon = eq ? strchr(eq, ':') : NULL;
         static const char expected[] = "expected KEY=LO:HI with KEY one of the --gains, finite numbers, "
@@ -243,6 +244,8 @@ static int validate(tune_args *a)
         strcpy(hi, colon + 1);
         if ((g = rb_tune_gain_from_name(name)) < 0 || (k = find_gain(a, (rb_tune_gain)g)) < 0)
             return bad_value("--bounds", t, expected);
+        if (bounded[k]++)
+            return bad_value("--bounds", t, "one --bounds per gain (this gain was given before)");
         if ((*lo && args_parse_double(lo, &a->lo[k]) != 0) || (*hi && args_parse_double(hi, &a->hi[k]) != 0))
             return bad_value("--bounds", t, expected);
         if (!*lo)

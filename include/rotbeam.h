@@ -46,7 +46,8 @@ const char *rb_version(void);
     X(RB_ERR_UNSUPPORTED, -9, "unsupported combination of options")                          \
     X(RB_ERR_CANCELLED, -10, "cancelled by the caller")                                      \
     X(RB_ERR_SOLVER, -11, "time integration failed")                                         \
-    X(RB_ERR_NONFINITE, -12, "non-finite value in the state")
+    X(RB_ERR_NONFINITE, -12, "non-finite value in the state")                                \
+    X(RB_ERR_SINGULAR, -13, "singular closed-loop mass matrix")
 
 typedef enum rb_status {
 #define RB_STATUS_ENUM_(name, value, text) name = value,
@@ -361,8 +362,10 @@ typedef struct rb_stability rb_stability;
  * spin-up) and computes the closed-loop eigenvalues. Ideal controllers: the eigenvalues lambda
  * of the continuous loop. A digital controller (control.sample_time = T > 0): the eigenvalues z
  * of the sampled-data loop's one-period map (zero-order hold, PPF filter discretised as in the
- * simulation, delay), reported as lambda = ln(z) / T (frequencies folded into [0, pi/T]), so
- * that Re lambda < 0 <=> |z| < 1 (see docs/equations.md).
+ * simulation, delay), reported as lambda = ln(z) / T (frequencies folded into [0, pi/T]; z = 0
+ * of pure delay states left out), so that Re lambda < 0 <=> |z| < 1 (see docs/equations.md).
+ * Returns RB_ERR_SINGULAR when the closed-loop mass matrix of an ideal MEF loop is singular
+ * (g3 exactly on the effective-inertia bound).
  */
 rb_status rb_stability_compute(const rb_params *p, const rb_sim_options *o, rb_stability **out,
                                rb_error *err);

@@ -69,6 +69,7 @@ usage_error "bounds of a gain not tuned" "--bounds" tune --gains mef.g3 --speeds
 usage_error "bounds syntax" "--bounds" tune --gains mef.g3 --speeds 1 --bounds mef.g3=5
 usage_error "bounds not a number" "--bounds" tune --gains mef.g3 --speeds 1 --bounds mef.g3=0:x
 usage_error "ppf.gain lower < 0" "LO >= 0" tune --gains ppf.gain --speeds 1 --bounds ppf.gain=-1:0.5
+usage_error "bounds given twice" "one --bounds per gain" tune --gains mef.g3 --speeds 1 --bounds mef.g3=0:10 --bounds mef.g3=0:5
 usage_error "objective" "damping or decay" tune --gains mef.g2 --speeds 1 --objective best
 usage_error "algorithm" "cobyla, bobyqa or sbplx" tune --gains mef.g2 --speeds 1 --algorithm lbfgs
 usage_error "modes 0" "1..1000" tune --gains mef.g2 --speeds 1 --modes 0

@@ -300,8 +300,8 @@ static double rms(const double *y, int n)
 
 /* Growth (or decay) per sample of a simulated digital loop, from the RMS of the output over two
    windows of W samples (rows at the sample instants), against the largest |z| of the analysis:
-   the logarithms must agree to 5 %. */
-static void check_growth(rb_params *p, rb_sim_options *o, int tip, int ka, int kb, int W)
+   the logarithms must agree to tol (relative). */
+static void check_growth(rb_params *p, rb_sim_options *o, int tip, int ka, int kb, int W, double tol)
 {
     rb_stability *s = NULL;
     rb_error err;
@@ -322,7 +322,7 @@ static void check_growth(rb_params *p, rb_sim_options *o, int tip, int ka, int k
     const double a = rms(tr->y + ka, W), b = rms(tr->y + kb - W + 1, W);
     const double measured = pow(b / a, 1.0 / (kb - W + 1 - ka));
     print_message("per-sample factor: simulated %.6f, largest |z| %.6f\n", measured, rho);
-    if (!(fabs(log(measured) - log(rho)) <= 0.05 * fabs(log(rho))))
+    if (!(fabs(log(measured) - log(rho)) <= tol * fabs(log(rho))))
         fail_msg("per-sample factor: simulated %.6f, largest |z| %.6f", measured, rho);
     free(tr);
 }
@@ -343,14 +343,14 @@ static void test_simulation_grows_as_predicted(void **state)
     o.tip_deflection = 0.005;
     o.rtol = 1e-9;
     o.atol = 1e-12;
-    check_growth(&p, &o, 0, 10, 38, 8);
+    check_growth(&p, &o, 0, 10, 38, 8, 0.01);
     /* a stable PD loop with a delay of 1.4 samples: the first beam mode decays slowest */
     o = digital_pd(40.0, 15.0, T, 1.4 * T);
     o.control.damping_stiffness = 1e-3;
     o.tip_deflection = 0.005;
     o.rtol = 1e-9;
     o.atol = 1e-12;
-    check_growth(&p, &o, 0, 120, 480, 128);
+    check_growth(&p, &o, 0, 120, 480, 128, 0.02);
     /* digital PPF alone (hub prescribed at rest), sampled at 50 Hz with half a period of delay */
     rb_sim_options q;
     rb_sim_options_default(&q);
@@ -367,7 +367,57 @@ static void test_simulation_grows_as_predicted(void **state)
     q.tip_deflection = 0.005;
     q.rtol = 1e-9;
     q.atol = 1e-12;
-    check_growth(&p, &q, 1, 100, 600, 128);
+    check_growth(&p, &q, 1, 100, 600, 128, 0.05); /* two modes of similar decay mix */
+    /* PPF + MEF with g3 (the law reads the root reactions, which carry the held piezo moment) and a
+       delay of exactly one period: actuation and sampling coincide, the measurement comes first */
+    o = digital_pd(15.0, 15.0, 0.02, 0.02);
+    o.control.mef_g3 = 20.0;
+    o.control.ppf_enabled = 1;
+    o.control.ppf_gain = 0.8;
+    o.control.ppf_patch_length = 0.275;
+    o.control.damping_stiffness = 3e-3; /* one unstable mode (10.4 rad/s, Re 0.32 1/s), the rest decay */
+    o.tip_deflection = 1e-4;            /* small: it grows 200-fold */
+    o.rtol = 1e-9;
+    o.atol = 1e-14;
+    check_growth(&p, &o, 1, 300, 850, 128, 0.01); /* measuring before the actuation: 0.2 %; after: 3.3 % */
+}
+
+/* An open loop (PPF with zero gain) keeps every plant eigenvalue on the unit circle, also for fine
+   meshes whose highest frequency is ~1e6 rad/s (the exponential is balanced before scaling and
+   squaring; without that, |z| - 1 reached 1e-4 at 200 elements). */
+static void test_open_loop_on_unit_circle(void **state)
+{
+    (void)state;
+    const int meshes[2] = {60, 200};
+    for (int c = 0; c < 2; c++) {
+        rb_params p;
+        rb_params_default(&p);
+        p.elements = meshes[c];
+        rb_sim_options o;
+        rb_sim_options_default(&o);
+        o.model = RB_MODEL_SIMPLIFIED;
+        o.profile = RB_MOTION_CONSTANT;
+        o.control.ppf_enabled = 1;
+        o.control.ppf_gain = 0.0;
+        o.control.ppf_patch_length = 0.11;
+        o.control.sample_time = 0.01;
+        rb_stability *s = NULL;
+        rb_error err;
+        if (rb_stability_compute(&p, &o, &s, &err) != RB_OK) fail_msg("%s", err.message);
+        double worst = 0;
+        int plant = 0;
+        for (int k = 0; k < rb_stability_count(s); k++) {
+            rb_eigenvalue e;
+            rb_stability_get(s, k, &e);
+            if (e.damping_ratio > 0.01) continue; /* the PPF filter's own damped pair */
+            worst = fmax(worst, fabs(exp(e.re * 0.01) - 1.0));
+            plant++;
+        }
+        print_message("%d elements: %d plant eigenvalues, max ||z| - 1| = %.3g\n", meshes[c], plant, worst);
+        if (!(plant >= 2 * meshes[c] - 2 && worst < 1e-9)) fail_msg("%d elements: %d plant eigenvalues, ||z| - 1| = %g", meshes[c], plant, worst);
+        assert_int_not_equal(rb_stability_verdict(s), RB_UNSTABLE);
+        rb_stability_destroy(s);
+    }
 }
 
 int main(void)
@@ -377,6 +427,7 @@ int main(void)
         cmocka_unit_test(test_one_element_exact),
         cmocka_unit_test(test_small_sample_time_tends_to_ideal),
         cmocka_unit_test(test_simulation_grows_as_predicted),
+        cmocka_unit_test(test_open_loop_on_unit_circle),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -362,7 +362,7 @@ static double grid_objective(const rb_params *p, const rb_sim_options *o0, const
         rb_stability *s = NULL;
         rb_error e = {RB_OK, ""};
         rb_status st = rb_stability_compute(p, &o, &s, &e);
-        if (st == RB_ERR_LAPACK) return -INFINITY;
+        if (st == RB_ERR_SINGULAR) return -INFINITY;
         ok(st, &e);
         if (rb_stability_verdict(s) == RB_UNSTABLE) {
             rb_stability_destroy(s);

@@ -61,10 +61,17 @@ rb_status rb_sampled_eigenvalues(const rb_params *p, const rb_sim_options *o, in
     const rb_control_options *c = &o->control;
     const double T = c->sample_time;
     if (!(T > 0)) return rb_error_set(err, RB_ERR_INVALID, "sampled-data analysis needs control.sample_time > 0");
-    /* the delay in whole periods m and the rest delta, with the event tolerance of sim.c */
-    long m = (long)floor(c->delay / T + 1e-9);
+    /* the delay in whole periods m and the rest delta; an actuation within the simulation's event
+       tolerance (1e-12 output.duration, sim.c) of a sampling instant counts as at that instant */
+    const double eps = 1e-12 * o->duration;
+    long m = (long)floor(c->delay / T);
     double delta = c->delay - (double)m * T;
-    if (delta < 1e-9 * T) delta = 0.0;
+    if (delta <= eps) {
+        delta = 0.0;
+    } else if (T - delta <= eps) {
+        m++;
+        delta = 0.0;
+    }
     if (m + 1 > MAX_DELAY_SAMPLES)
         return rb_error_set(err, RB_ERR_RANGE,
                             "control.delay = %g s is %ld sample periods: the sampled-data analysis accepts at most %d",

@@ -112,7 +112,7 @@ rb_status rb_stability_compute(const rb_params *p, const rb_sim_options *o, rb_s
         goto done;
     }
     if (info != 0) {
-        st = rb_error_set(err, RB_ERR_LAPACK, "the closed-loop mass matrix is singular (a controller gain sits "
+        st = rb_error_set(err, RB_ERR_SINGULAR, "the closed-loop mass matrix is singular (a controller gain sits "
                                               "exactly on the effective-inertia bound)");
         goto done;
     }
@@ -172,7 +172,8 @@ done:
  * The digital loop: eigenvalues z of its one-period map (sampled_stability.c), reported as the
  * equivalent continuous eigenvalues lambda = ln(z) / T (principal branch: frequencies folded into
  * [0, pi/T]; |z| < 1 <=> Re lambda < 0), so that the verdict and damping ratios read as for the
- * ideal loop. The effective hub inertia is that of the ideal loop (it bounds g3 there).
+ * ideal loop. Eigenvalues z = 0 (|z| < 1e-14: states of the delay line that only pass values on)
+ * are left out. The effective hub inertia is that of the ideal loop (it bounds g3 there).
  */
 static rb_status stability_sampled(const rb_params *p, const rb_sim_options *o, rb_stability **out, rb_error *err)
 {
@@ -196,7 +197,8 @@ static rb_status stability_sampled(const rb_params *p, const rb_sim_options *o, 
     }
     for (int k = 0; k < nz; k++) {
         if (zi[k] < 0) continue; /* one per conjugate pair */
-        const double mag = fmax(hypot(zr[k], zi[k]), 1e-300);
+        const double mag = hypot(zr[k], zi[k]);
+        if (mag < 1e-14) continue; /* a pure delay state (z = 0, lambda = -inf): nothing to report */
         rb_eigenvalue *e = &s->ev[s->n];
         e->re = log(mag) / T;
         e->im = zi[k] == 0.0 && zr[k] > 0 ? 0.0 : atan2(zi[k], zr[k]) / T;
@@ -222,7 +224,7 @@ static rb_status verdict_at(const rb_params *p, const rb_sim_options *o, double 
     rb_stability *s = NULL;
     rb_status st = rb_stability_compute(p, &oo, &s, err);
     if (st == RB_OK) *v = rb_stability_verdict(s);
-    else if (st == RB_ERR_LAPACK) { /* singular closed-loop mass: exactly on the bound, count as unstable */
+    else if (st == RB_ERR_SINGULAR) { /* singular closed-loop mass: exactly on the bound, count as unstable */
         *v = RB_UNSTABLE;
         st = RB_OK;
     }

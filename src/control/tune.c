@@ -411,7 +411,8 @@ rb_status rb_tune_start_point(const rb_tune *t, int i, double *gains)
 
 /* ---- evaluation ------------------------------------------------------------------------------------ */
 
-/* One speed. A singular closed-loop mass matrix (RB_ERR_LAPACK) is an unstable point, not an error. */
+/* One speed. A singular closed-loop mass matrix (RB_ERR_SINGULAR) is an unstable point, not an error;
+   any other failure is an error. */
 static rb_status eval_speed(const rb_tune *t, const rb_sim_options *og, double speed, rb_tune_speed_eval *se,
                             rb_error *err)
 {
@@ -422,7 +423,7 @@ static rb_status eval_speed(const rb_tune *t, const rb_sim_options *og, double s
     rb_stability *s = NULL;
     rb_error e2 = {RB_OK, ""};
     rb_status st = rb_stability_compute(&t->p, &o, &s, &e2);
-    if (st == RB_ERR_LAPACK) {
+    if (st == RB_ERR_SINGULAR) {
         se->damping = se->decay = -INFINITY;
         se->frequency = NAN;
         se->max_ratio = INFINITY;

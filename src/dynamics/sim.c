@@ -193,7 +193,8 @@ typedef struct actuation {
 /*
  * The output loop. Ideal controllers live inside the residual and IDA interpolates the output
  * times. A digital controller (control.sample_time = Ts > 0) samples the state at k Ts
- * (hub angle and speed, root reactions with the current accelerations, theta(l_p)), advances
+ * (hub angle and speed, root reactions with the current accelerations and held inputs, theta(l_p);
+ * before any actuation due at the same instant), advances
  * the zero-order-hold discretisation of the PPF filter, and applies the hub torque and piezo
  * moment at k Ts + delay, held until the next update; IDA stops exactly at each such event and
  * restarts with consistent accelerations.
@@ -245,13 +246,8 @@ rb_status rb_sim_run(rb_sim *s, rb_sample_fn sample, void *user, rb_progress_fn 
             if (st != RB_OK) break;
         }
         int jumped = 0;
-        while (qlen && queue[qhead].t <= te + eps) { /* actuation */
-            d->held_tau = queue[qhead].tau;
-            d->held_moment = queue[qhead].moment;
-            qhead = (qhead + 1) % qcap;
-            qlen--;
-            jumped = 1;
-        }
+        /* sampling first: the measurement sees the state, the accelerations and the held inputs
+           just before any update at this instant (the sampled-data analysis assumes the same) */
         if (ts <= te + eps) { /* sampling: measure with the state and accelerations now */
             actuation act = {ts + c->delay, d->mef ? rb_dyn_mef_law(d, t, q, w, a) : 0.0, d->G * xf[0]};
             const double y = d->ppf ? q[d->itp] : 0.0;
@@ -268,6 +264,13 @@ rb_status rb_sim_run(rb_sim *s, rb_sample_fn sample, void *user, rb_progress_fn 
                 queue[(qhead + qlen) % qcap] = act;
                 qlen++;
             }
+        }
+        while (qlen && queue[qhead].t <= te + eps) { /* actuation */
+            d->held_tau = queue[qhead].tau;
+            d->held_moment = queue[qhead].moment;
+            qhead = (qhead + 1) % qcap;
+            qlen--;
+            jumped = 1;
         }
         if (jumped) {
             st = consistent_accel(d, t, q, w, a, r, rb, M, err);

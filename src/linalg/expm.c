@@ -29,23 +29,34 @@ int rb_expm(int n, const double *A, double *E)
     double *X6 = malloc(nn * sizeof *X6), *U = malloc(nn * sizeof *U), *V = malloc(nn * sizeof *V);
     double *T = malloc(nn * sizeof *T);
     lapack_int *ipiv = malloc((size_t)n * sizeof *ipiv);
+    double *D = malloc((size_t)(n ? n : 1) * sizeof *D);
     int info = RB_EXPM_NOMEM;
-    if (!X || !X2 || !X4 || !X6 || !U || !V || !T || !ipiv) goto done;
+    if (!X || !X2 || !X4 || !X6 || !U || !V || !T || !ipiv || !D) goto done;
 
     double c[PADE_M + 1];
     c[0] = 1.0;
     for (int j = 0; j < PADE_M; j++) c[j + 1] = c[j] * (PADE_M - j) / ((double)(2 * PADE_M - j) * (j + 1));
 
+    /* balance: X = D^-1 A D with D diagonal (powers of 2, LAPACK dgebal), then exp(A) = D exp(X) D^-1.
+       For the first-order form [0 I; -M^-1 K 0] of a structure the norm falls from ~w_max^2 to
+       ~w_max, and with it the number of squarings that amplify the rounding errors. */
+    memcpy(X, A, nn * sizeof *X);
+    lapack_int ilo, ihi;
+    info = (int)LAPACKE_dgebal(LAPACK_ROW_MAJOR, 'S', n, X, n, &ilo, &ihi, D);
+    if (info != 0) {
+        if (info == LAPACK_WORK_MEMORY_ERROR || info == LAPACK_TRANSPOSE_MEMORY_ERROR) info = RB_EXPM_NOMEM;
+        goto done;
+    }
     double norm = 0.0; /* 1-norm: largest column sum */
     for (int j = 0; j < n; j++) {
         double sum = 0.0;
-        for (int i = 0; i < n; i++) sum += fabs(A[(size_t)i * n + j]);
+        for (int i = 0; i < n; i++) sum += fabs(X[(size_t)i * n + j]);
         if (sum > norm) norm = sum;
     }
     int s = 0;
     if (norm > THETA_13) s = (int)ceil(log2(norm / THETA_13));
     const double scale = ldexp(1.0, -s);
-    for (size_t k = 0; k < nn; k++) X[k] = A[k] * scale;
+    for (size_t k = 0; k < nn; k++) X[k] *= scale;
     mul(n, X, X, X2);
     mul(n, X2, X2, X4);
     mul(n, X4, X2, X6);
@@ -74,6 +85,8 @@ int rb_expm(int n, const double *A, double *E)
         mul(n, E, E, T);
         memcpy(E, T, nn * sizeof *E);
     }
+    for (int i = 0; i < n; i++) /* undo the balancing */
+        for (int j = 0; j < n; j++) E[(size_t)i * n + j] *= D[i] / D[j];
 done:
     free(X);
     free(X2);
@@ -83,5 +96,6 @@ done:
     free(V);
     free(T);
     free(ipiv);
+    free(D);
     return info;
 }
