@@ -386,8 +386,9 @@ double rb_stability_effective_inertia(const rb_stability *s);
 double rb_stability_sample_time(const rb_stability *s);
 
 /**
- * The largest MEF gain g3 in [0, g3_max] for which the ideal closed loop of o (all other gains as
- * given) is not unstable, by bisection on the eigenvalue verdict to a relative 1e-6. Returns
+ * The largest MEF gain g3 in [0, g3_max] for which the closed loop of o (all other gains as
+ * given; ideal, or the sampled-data loop of a digital controller) is not unstable, by bisection
+ * on the eigenvalue verdict of rb_stability_compute to a relative 1e-6. Returns
  * RB_ERR_RANGE when already g3 = 0 is unstable.
  */
 rb_status rb_stability_largest_g3(const rb_params *p, const rb_sim_options *o, double g3_max, double *g3,
@@ -419,8 +420,8 @@ const char *rb_plant_output_name(int i);
 /* ------------------------------------------------------------------------------------------ */
 
 /*
- * rb_tune chooses controller gains that maximise the worst damping of the ideal closed loop over
- * a list of hub speeds, subject to stability at every speed and to bounds on the gains, with a
+ * rb_tune chooses controller gains that maximise the worst damping of the closed loop (ideal, or
+ * the sampled-data loop of a digital controller: rb_stability_compute) over a list of hub speeds, subject to stability at every speed and to bounds on the gains, with a
  * derivative-free optimiser of NLopt (COBYLA, BOBYQA or Sbplx) started from several points.
  * The shape is NLopt's: create, set, prepare (resolves the default bounds and the start points),
  * run; the gains are optimised in coordinates scaled to [0, 1] between their bounds.

@@ -1,6 +1,6 @@
 /*
- * Gain tuning (rb_tune): maximise the worst damping of the ideal closed loop over a list of hub
- * speeds, subject to stability at every speed, with NLopt's derivative-free optimisers.
+ * Gain tuning (rb_tune): maximise the worst damping of the closed loop (ideal, or sampled-data for
+ * a digital controller: rb_stability_compute) over a list of hub speeds, subject to stability at every speed, with NLopt's derivative-free optimisers.
  *
  *   f(g) = min over speeds s of min over the K lowest non-rigid eigenvalues of -Re/|lambda|
  *          (objective "damping") or of -Re (objective "decay");
