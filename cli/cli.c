@@ -1,6 +1,8 @@
 /* The shared ways the rotbeam tool reports to the user (see cli.h). */
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "cli.h"
 
@@ -41,4 +43,19 @@ int cli_fail_lib(rb_status status, const rb_error *err)
     if (err && err->message[0])
         return cli_fail("%s", err->message);
     return cli_fail("%s (%s)", rb_status_text(status), rb_status_name(status));
+}
+
+int cli_commit(atomic_file **f)
+{
+    char why[512];
+    int rc = *f ? atomic_file_commit(*f, why, sizeof why) : 0;
+    *f = NULL;
+    return rc != 0 ? cli_fail("%s", why) : 0;
+}
+
+int cli_flush_stdout(void)
+{
+    if (fflush(stdout) != 0 || ferror(stdout))
+        return cli_fail("cannot write to standard output: %s", strerror(errno ? errno : EIO));
+    return 0;
 }

@@ -10,6 +10,7 @@
 
 #include <stdio.h>
 
+#include "atomic_file.h"
 #include "rotbeam.h"
 
 #if defined(__GNUC__)
@@ -62,5 +63,17 @@ int cli_fail(const char *fmt, ...) CLI_PRINTF_LIKE(1, 2);
 
 /** A failure reported by the library: prints "rotbeam: <err->message>"; returns CLI_EXIT_FAILURE. */
 int cli_fail_lib(rb_status status, const rb_error *err);
+
+/**
+ * Commits *f when there is one (atomic_file_commit) and clears *f. A failure is reported
+ * ("rotbeam: cannot write 'PATH': ..."). Returns 0, or CLI_EXIT_FAILURE.
+ */
+int cli_commit(atomic_file **f);
+
+/**
+ * Flushes stdout. A write error (now or earlier) is reported ("rotbeam: cannot write to standard
+ * output: ..."). Returns 0, or CLI_EXIT_FAILURE.
+ */
+int cli_flush_stdout(void);
 
 #endif

@@ -11,9 +11,9 @@
 #include <sys/types.h>
 #include <unistd.h>
 
-#include "args.h"
 #include "atomic_file.h"
 #include "cli.h"
+#include "cmdline.h"
 #include "csv.h"
 #include "model_args.h"
 
@@ -64,9 +64,7 @@ const cli_command cli_cmd_linearize = {
 static const char *const file_names[N_FILES] = {"A.csv", "B.csv", "C.csv", "D.csv", "plant.txt"};
 
 typedef struct linearize_args {
-    const char *model_path;
-    const char **sets; /* the --set values, in order */
-    int nsets;
+    cmdline cmd; /* the model file and the --set list */
     const char *dir;
 } linearize_args;
 
@@ -84,54 +82,20 @@ static int bad_value(const char *option, const char *value, const char *expected
 /* Splits the command line into linearize_args. Returns -1 to go on, else an exit status. */
 static int parse(int argc, char **argv, linearize_args *a)
 {
-    int options_done = 0;
-
-    a->sets = malloc((size_t)argc * sizeof *a->sets);
-    if (!a->sets)
-        return cli_fail("out of memory");
-
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i], *value = NULL;
-        int m = 0, is_dir = 0;
-
-        if (options_done || arg[0] != '-' || arg[1] == '\0') {
-            if (a->model_path)
-                return cli_usage_error("linearize",
-                                       "only one model file may be given ('%s', then '%s')",
-                                       a->model_path, arg);
-            a->model_path = arg;
-            continue;
-        }
-        if (strcmp(arg, "--") == 0) {
-            options_done = 1;
-            continue;
-        }
-        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
-            cli_print_usage(&cli_cmd_linearize, stdout);
-            return CLI_EXIT_OK;
-        }
-        if ((m = args_match(argc, argv, &i, "-o", &value)) != 0 ||
-            (m = args_match(argc, argv, &i, "--output", &value)) != 0)
-            is_dir = 1;
-        else if ((m = args_match(argc, argv, &i, "--set", &value)) > 0)
-            a->sets[a->nsets++] = value;
-        if (m < 0)
-            return cli_usage_error("linearize", "option %s needs a value", arg);
-        if (m == 0)
-            return cli_usage_error("linearize", "unknown option '%s'", arg);
-        if (is_dir)
-            a->dir = value; /* the last of a repeated option wins */
-    }
-    return -1;
+    const cmdline_option options[] = {
+        {"-o", .value = &a->dir},
+        {"--output", .value = &a->dir},
+    };
+    return cmdline_parse(&a->cmd, &cli_cmd_linearize, argc, argv, options, CMDLINE_COUNT(options));
 }
 
 /* Checks every option value. Returns -1 to go on, else an exit status. */
 static int validate(const linearize_args *a)
 {
-    for (int s = 0; s < a->nsets; s++)
-        if (model_args_check_set(a->sets[s]) != 0)
-            return bad_value("--set", a->sets[s],
-                             "expected SECTION.KEY=VALUE, e.g. motion.speed=0.3");
+    int rc = cmdline_check_sets(&a->cmd, "motion.speed=0.3");
+
+    if (rc >= 0)
+        return rc;
     if (!a->dir)
         return cli_usage_error("linearize", "the output directory is missing: give -o DIR");
     if (!*a->dir || strcmp(a->dir, "-") == 0)
@@ -424,7 +388,8 @@ static int linearize(const linearize_args *a)
     int rc;
 
     /* The model and the linearisation first: when they fail, nothing is created. */
-    if ((st = model_args_load(&m, a->model_path, a->sets, a->nsets, &err)) != RB_OK)
+    st = model_args_load(&m, a->cmd.model_path, a->cmd.sets.item, a->cmd.sets.n, &err);
+    if (st != RB_OK)
         return cli_fail_lib(st, &err);
     if ((st = rb_plant_linearize(&m.params, &m.options, &pl, &err)) != RB_OK)
         rc = cli_fail_lib(st, &err);
@@ -446,6 +411,6 @@ static int run(int argc, char **argv)
         rc = validate(&a);
     if (rc < 0)
         rc = linearize(&a);
-    free(a.sets);
+    cmdline_free(&a.cmd);
     return rc;
 }

@@ -11,6 +11,7 @@
 #include "args.h"
 #include "atomic_file.h"
 #include "cli.h"
+#include "cmdline.h"
 #include "csv.h"
 #include "plot_campbell.h"
 #include "progress.h"
@@ -72,12 +73,10 @@ static const char *const plane_names[] = {"inplane", "flapwise"};
 static const char *const model_names[] = {"simplified", "full"};
 
 typedef struct modes_args {
-    const char *model_path;
+    cmdline cmd; /* the model file and the --set list */
     const char *speeds_text;
     const char *count_text;
     const char *hub_text, *plane_text, *model_text;
-    const char **sets; /* the --set values, in order */
-    int nsets;
     const char *output; /* NULL or "-": stdout */
     const char *plot;
     /* validated */
@@ -95,63 +94,20 @@ static int bad_value(const char *option, const char *value, const char *expected
 /* Splits the command line into modes_args. Returns -1 to go on, else an exit status. */
 static int parse(int argc, char **argv, modes_args *a)
 {
-    int options_done = 0;
-
-    a->sets = malloc((size_t)argc * sizeof *a->sets);
-    if (!a->sets)
-        return cli_fail("out of memory");
-
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i], *value = NULL;
-        const char **slot = NULL;
-        int m = 0;
-
-        if (options_done || arg[0] != '-' || arg[1] == '\0') {
-            if (a->model_path)
-                return cli_usage_error("modes", "only one model file may be given ('%s', then '%s')",
-                                       a->model_path, arg);
-            a->model_path = arg;
-            continue;
-        }
-        if (strcmp(arg, "--") == 0) {
-            options_done = 1;
-            continue;
-        }
-        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
-            cli_print_usage(&cli_cmd_modes, stdout);
-            return CLI_EXIT_OK;
-        }
-        {
-            const struct {
-                const char *name;
-                const char **slot;
-            } table[] = {
-                {"--speeds", &a->speeds_text}, {"--count", &a->count_text},
-                {"--hub", &a->hub_text},       {"--plane", &a->plane_text},
-                {"--model", &a->model_text},   {"-o", &a->output},
-                {"--output", &a->output},      {"--plot", &a->plot},
-            };
-            for (size_t k = 0; k < sizeof table / sizeof table[0] && !m; k++)
-                if ((m = args_match(argc, argv, &i, table[k].name, &value)) != 0)
-                    slot = table[k].slot;
-            if (!m && (m = args_match(argc, argv, &i, "--set", &value)) > 0)
-                a->sets[a->nsets++] = value;
-        }
-        if (m < 0)
-            return cli_usage_error("modes", "option %s needs a value", arg);
-        if (m == 0)
-            return cli_usage_error("modes", "unknown option '%s'", arg);
-        if (slot)
-            *slot = value; /* the last of a repeated option wins */
-    }
-    return -1;
+    const cmdline_option options[] = {
+        {"--speeds", .value = &a->speeds_text}, {"--count", .value = &a->count_text},
+        {"--hub", .value = &a->hub_text},       {"--plane", .value = &a->plane_text},
+        {"--model", .value = &a->model_text},   {"-o", .value = &a->output},
+        {"--output", .value = &a->output},      {"--plot", .value = &a->plot},
+    };
+    return cmdline_parse(&a->cmd, &cli_cmd_modes, argc, argv, options, CMDLINE_COUNT(options));
 }
 
 /* Checks every option value. Returns -1 to go on, else an exit status. */
 static int validate(modes_args *a)
 {
     char why[256];
-    int k;
+    int k, rc;
 
     rb_modal_options_default(&a->options);
     a->options.count = DEFAULT_COUNT;
@@ -179,11 +135,8 @@ static int validate(modes_args *a)
             return bad_value("--model", a->model_text, "expected simplified or full");
         a->options.model = k == 0 ? RB_MODAL_SIMPLIFIED : RB_MODAL_FULL;
     }
-    for (int s = 0; s < a->nsets; s++) {
-        const char *eq = strchr(a->sets[s], '='), *dot = strchr(a->sets[s], '.');
-        if (!eq || !dot || dot > eq || dot == a->sets[s] || dot + 1 == eq)
-            return bad_value("--set", a->sets[s], "expected SECTION.KEY=VALUE, e.g. beam.length=2");
-    }
+    if ((rc = cmdline_check_sets(&a->cmd, "beam.length=2")) >= 0)
+        return rc;
     if (a->output && !*a->output)
         return bad_value("-o", a->output, "expected a file name, or - for stdout");
     if (a->plot && (a->plot_format = plot_format_of(a->plot)) == PLOT_FORMAT_UNKNOWN)
@@ -228,17 +181,6 @@ static void plot_title(char *buf, size_t n, const rb_modal_options *o, const rb_
              o->model == RB_MODAL_FULL ? "full" : "simplified", p->elements);
 }
 
-/* Commits *f when there is one (and clears it); reports a failure. Returns 0 or -1. */
-static int commit(atomic_file **f)
-{
-    char why[512];
-    int rc = *f ? atomic_file_commit(*f, why, sizeof why) : 0;
-    *f = NULL;
-    if (rc != 0)
-        cli_fail("%s", why);
-    return rc;
-}
-
 static int compute_and_write(modes_args *a)
 {
     rb_model *model = NULL;
@@ -258,10 +200,10 @@ static int compute_and_write(modes_args *a)
 
     if ((st = rb_model_create(&model, &err)) != RB_OK)
         return cli_fail_lib(st, &err);
-    if (a->model_path && (st = rb_model_read_ini(model, a->model_path, &err)) != RB_OK)
+    if (a->cmd.model_path && (st = rb_model_read_ini(model, a->cmd.model_path, &err)) != RB_OK)
         goto lib_error;
-    for (int s = 0; s < a->nsets; s++)
-        if ((st = rb_model_set(model, a->sets[s], &err)) != RB_OK)
+    for (int s = 0; s < a->cmd.sets.n; s++)
+        if ((st = rb_model_set(model, a->cmd.sets.item[s], &err)) != RB_OK)
             goto lib_error;
     if ((st = rb_model_params(model, &params, &err)) != RB_OK)
         goto lib_error;
@@ -308,7 +250,7 @@ static int compute_and_write(modes_args *a)
         }
     }
     /* Everything is written: now the files appear. */
-    if (commit(&plot) == 0 && commit(&file) == 0)
+    if (cli_commit(&plot) == 0 && cli_commit(&file) == 0)
         rc = CLI_EXIT_OK;
     goto done;
 
@@ -334,6 +276,6 @@ static int run(int argc, char **argv)
     if (rc < 0)
         rc = compute_and_write(&a);
     free(a.speeds);
-    free(a.sets);
+    cmdline_free(&a.cmd);
     return rc;
 }

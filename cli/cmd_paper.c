@@ -20,9 +20,9 @@
 #include <sys/stat.h>
 #include <time.h>
 
-#include "args.h"
 #include "atomic_file.h"
 #include "cli.h"
+#include "cmdline.h"
 #include "csv.h"
 #include "plot_common.h"
 #include "plot_paper.h"
@@ -1114,32 +1114,26 @@ static int run(int argc, char **argv)
 {
     const char *dir = DEFAULT_DIR;
     int quiet = 0;
+    const cmdline_option options[] = {
+        {"-q", .flag = &quiet},
+        {"--quiet", .flag = &quiet},
+        {"-o", .value = &dir},
+        {"--output", .value = &dir},
+    };
 
     for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i], *value = NULL;
-        int m;
-        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
-            cli_print_usage(&cli_cmd_paper, stdout);
-            return CLI_EXIT_OK;
-        }
-        if (strcmp(arg, "-q") == 0 || strcmp(arg, "--quiet") == 0) {
-            quiet = 1;
-            continue;
-        }
-        if ((m = args_match(argc, argv, &i, "-o", &value)) == 0)
-            m = args_match(argc, argv, &i, "--output", &value);
-        if (m < 0)
-            return cli_usage_error("paper", "option %s needs a value", arg);
-        if (m > 0) {
-            if (!*value)
-                return cli_usage_error("paper", "invalid value '' for %s: expected a directory",
-                                       arg);
-            dir = value;
-            continue;
-        }
-        if (arg[0] == '-')
-            return cli_usage_error("paper", "unknown option '%s'", arg);
-        return cli_usage_error("paper", "no arguments are taken besides the options ('%s')", arg);
+        const char *arg = argv[i];
+        int rc;
+        if (arg[0] != '-')
+            return cli_usage_error("paper", "no arguments are taken besides the options ('%s')",
+                                   arg);
+        rc = cmdline_match(&cli_cmd_paper, argc, argv, &i, options, CMDLINE_COUNT(options));
+        if (rc == CMDLINE_UNKNOWN)
+            return cmdline_option_error(&cli_cmd_paper, arg, 0);
+        if (rc >= 0)
+            return rc;
+        if (!*dir)
+            return cli_usage_error("paper", "invalid value '' for %s: expected a directory", arg);
     }
     return study_run(dir, quiet);
 }

@@ -12,9 +12,9 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "args.h"
 #include "atomic_file.h"
 #include "cli.h"
+#include "cmdline.h"
 #include "csv.h"
 #include "model_args.h"
 #include "plot_campbell.h"
@@ -117,9 +117,7 @@ const cli_command cli_cmd_simulate = {
     "root_moment,energy,angular_momentum,ppf_moment,filter_state,mef_torque\n"
 
 typedef struct sim_args {
-    const char *model_path;
-    const char **sets; /* the --set values, in order */
-    int nsets;
+    cmdline cmd; /* the model file and the --set list */
     const char *output; /* NULL or "-": stdout */
     const char *plot;
     int quiet;
@@ -164,69 +162,21 @@ static int bad_value(const char *option, const char *value, const char *expected
 /* Splits the command line into sim_args. Returns -1 to go on, else an exit status. */
 static int parse(int argc, char **argv, sim_args *a)
 {
-    int options_done = 0;
-
-    a->sets = malloc((size_t)argc * sizeof *a->sets);
-    if (!a->sets)
-        return cli_fail("out of memory");
-
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i], *value = NULL;
-        const char **slot = NULL;
-        int m = 0;
-
-        if (options_done || arg[0] != '-' || arg[1] == '\0') {
-            if (a->model_path)
-                return cli_usage_error("simulate",
-                                       "only one model file may be given ('%s', then '%s')",
-                                       a->model_path, arg);
-            a->model_path = arg;
-            continue;
-        }
-        if (strcmp(arg, "--") == 0) {
-            options_done = 1;
-            continue;
-        }
-        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
-            cli_print_usage(&cli_cmd_simulate, stdout);
-            return CLI_EXIT_OK;
-        }
-        if (strcmp(arg, "-q") == 0 || strcmp(arg, "--quiet") == 0) {
-            a->quiet = 1;
-            continue;
-        }
-        {
-            const struct {
-                const char *name;
-                const char **slot;
-            } table[] = {
-                {"-o", &a->output},
-                {"--output", &a->output},
-                {"--plot", &a->plot},
-            };
-            for (size_t k = 0; k < sizeof table / sizeof table[0] && !m; k++)
-                if ((m = args_match(argc, argv, &i, table[k].name, &value)) != 0)
-                    slot = table[k].slot;
-            if (!m && (m = args_match(argc, argv, &i, "--set", &value)) > 0)
-                a->sets[a->nsets++] = value;
-        }
-        if (m < 0)
-            return cli_usage_error("simulate", "option %s needs a value", arg);
-        if (m == 0)
-            return cli_usage_error("simulate", "unknown option '%s'", arg);
-        if (slot)
-            *slot = value; /* the last of a repeated option wins */
-    }
-    return -1;
+    const cmdline_option options[] = {
+        {"-q", .flag = &a->quiet},         {"--quiet", .flag = &a->quiet},
+        {"-o", .value = &a->output},       {"--output", .value = &a->output},
+        {"--plot", .value = &a->plot},
+    };
+    return cmdline_parse(&a->cmd, &cli_cmd_simulate, argc, argv, options, CMDLINE_COUNT(options));
 }
 
 /* Checks every option value. Returns -1 to go on, else an exit status. */
 static int validate(sim_args *a)
 {
-    for (int s = 0; s < a->nsets; s++)
-        if (model_args_check_set(a->sets[s]) != 0)
-            return bad_value("--set", a->sets[s],
-                             "expected SECTION.KEY=VALUE, e.g. output.duration=20");
+    int rc = cmdline_check_sets(&a->cmd, "output.duration=20");
+
+    if (rc >= 0)
+        return rc;
     if (a->output && !*a->output)
         return bad_value("-o", a->output, "expected a file name, or - for stdout");
     if (a->plot && (a->plot_format = plot_format_of(a->plot)) == PLOT_FORMAT_UNKNOWN)
@@ -382,17 +332,6 @@ static int keep_partial(atomic_file *f, const char *partial, char *why, size_t w
     return e ? -1 : 0;
 }
 
-/* Commits *f when there is one (and clears it); reports a failure. Returns 0 or -1. */
-static int commit(atomic_file **f)
-{
-    char why[512];
-    int rc = *f ? atomic_file_commit(*f, why, sizeof why) : 0;
-    *f = NULL;
-    if (rc != 0)
-        cli_fail("%s", why);
-    return rc;
-}
-
 static const char *plural(long n, const char *one, const char *many) { return n == 1 ? one : many; }
 
 static void print_summary(const rb_sim_stats *st, double simulated, double duration, int complete,
@@ -522,7 +461,8 @@ static int simulate(sim_args *a)
         return cli_fail("%s", why);
 
     /* options.torque_t/torque_v point into m.model: m is released only at the end. */
-    if ((st = model_args_load(&m, a->model_path, a->sets, a->nsets, &err)) != RB_OK)
+    st = model_args_load(&m, a->cmd.model_path, a->cmd.sets.item, a->cmd.sets.n, &err);
+    if (st != RB_OK)
         return cli_fail_lib(st, &err);
     params = m.params;
     options = m.options;
@@ -611,12 +551,12 @@ static int simulate(sim_args *a)
         }
         if (a->plot && (kept || to_stdout) && w.rows > 0) {
             plot_time_info info = {title, options.duration, options.atol, 1, stats.t_reached};
-            plot_title(title, sizeof title, a->model_path, &options, &params);
+            plot_title(title, sizeof title, a->cmd.model_path, &options, &params);
             if (!(plot = atomic_file_open(partial_plot, why, sizeof why)) ||
                 plot_time(plot, &trace, &info, why, sizeof why) != 0)
                 cli_fail("%s", why);
             else
-                plotted = commit(&plot) == 0;
+                plotted = cli_commit(&plot) == 0;
         }
         if (plotted)
             snprintf(where + strlen(where), sizeof where - strlen(where), "%s%s",
@@ -634,7 +574,7 @@ static int simulate(sim_args *a)
 
     if (a->plot) {
         plot_time_info info = {title, options.duration, options.atol, 0, NAN};
-        plot_title(title, sizeof title, a->model_path, &options, &params);
+        plot_title(title, sizeof title, a->cmd.model_path, &options, &params);
         if (!(plot = atomic_file_open(a->plot, why, sizeof why)) ||
             plot_time(plot, &trace, &info, why, sizeof why) != 0) {
             cli_fail("%s", why);
@@ -642,7 +582,7 @@ static int simulate(sim_args *a)
         }
     }
     /* Everything is written: now the files appear. */
-    if (commit(&plot) == 0 && commit(&file) == 0)
+    if (cli_commit(&plot) == 0 && cli_commit(&file) == 0)
         rc = CLI_EXIT_OK;
     goto done;
 
@@ -670,6 +610,6 @@ static int run(int argc, char **argv)
         rc = validate(&a);
     if (rc < 0)
         rc = simulate(&a);
-    free(a.sets);
+    cmdline_free(&a.cmd);
     return rc;
 }

@@ -3,15 +3,14 @@
  * linearised about the steady spin (rb_stability), as a table on stdout with a verdict; the exit
  * status says unstable (CLI_EXIT_UNSTABLE). Optionally every eigenvalue as CSV.
  */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "args.h"
 #include "atomic_file.h"
 #include "cli.h"
+#include "cmdline.h"
 #include "csv.h"
 #include "model_args.h"
 
@@ -84,9 +83,7 @@ const cli_command cli_cmd_stability = {
 #define CSV_HEADER "index,re,im,frequency_rad_s,frequency_hz,damping_ratio,rigid\n"
 
 typedef struct stability_args {
-    const char *model_path;
-    const char **sets; /* the --set values, in order */
-    int nsets;
+    cmdline cmd; /* the model file and the --set list */
     const char *output; /* NULL: no CSV */
     int all;
 } stability_args;
@@ -112,58 +109,21 @@ static int bad_value(const char *option, const char *value, const char *expected
 /* Splits the command line into stability_args. Returns -1 to go on, else an exit status. */
 static int parse(int argc, char **argv, stability_args *a)
 {
-    int options_done = 0;
-
-    a->sets = malloc((size_t)argc * sizeof *a->sets);
-    if (!a->sets)
-        return cli_fail("out of memory");
-
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i], *value = NULL;
-        int m = 0, is_output = 0;
-
-        if (options_done || arg[0] != '-' || arg[1] == '\0') {
-            if (a->model_path)
-                return cli_usage_error("stability",
-                                       "only one model file may be given ('%s', then '%s')",
-                                       a->model_path, arg);
-            a->model_path = arg;
-            continue;
-        }
-        if (strcmp(arg, "--") == 0) {
-            options_done = 1;
-            continue;
-        }
-        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
-            cli_print_usage(&cli_cmd_stability, stdout);
-            return CLI_EXIT_OK;
-        }
-        if (strcmp(arg, "--all") == 0) {
-            a->all = 1;
-            continue;
-        }
-        if ((m = args_match(argc, argv, &i, "-o", &value)) != 0 ||
-            (m = args_match(argc, argv, &i, "--output", &value)) != 0)
-            is_output = 1;
-        else if ((m = args_match(argc, argv, &i, "--set", &value)) > 0)
-            a->sets[a->nsets++] = value;
-        if (m < 0)
-            return cli_usage_error("stability", "option %s needs a value", arg);
-        if (m == 0)
-            return cli_usage_error("stability", "unknown option '%s'", arg);
-        if (is_output)
-            a->output = value; /* the last of a repeated option wins */
-    }
-    return -1;
+    const cmdline_option options[] = {
+        {"--all", .flag = &a->all},
+        {"-o", .value = &a->output},
+        {"--output", .value = &a->output},
+    };
+    return cmdline_parse(&a->cmd, &cli_cmd_stability, argc, argv, options, CMDLINE_COUNT(options));
 }
 
 /* Checks every option value. Returns -1 to go on, else an exit status. */
 static int validate(const stability_args *a)
 {
-    for (int s = 0; s < a->nsets; s++)
-        if (model_args_check_set(a->sets[s]) != 0)
-            return bad_value("--set", a->sets[s],
-                             "expected SECTION.KEY=VALUE, e.g. motion.speed=0.3");
+    int rc = cmdline_check_sets(&a->cmd, "motion.speed=0.3");
+
+    if (rc >= 0)
+        return rc;
     if (a->output && (!*a->output || strcmp(a->output, "-") == 0))
         return bad_value("-o", a->output,
                          "expected a file name (the table goes to standard output)");
@@ -360,7 +320,8 @@ static int stability(const stability_args *a)
     int rc;
 
     memset(&r, 0, sizeof r);
-    if ((st = model_args_load(&m, a->model_path, a->sets, a->nsets, &err)) != RB_OK)
+    st = model_args_load(&m, a->cmd.model_path, a->cmd.sets.item, a->cmd.sets.n, &err);
+    if (st != RB_OK)
         return cli_fail_lib(st, &err);
 
     /* Open the output before the work, so that a bad path fails at once. */
@@ -374,19 +335,13 @@ static int stability(const stability_args *a)
     print_header(&m, r.n);
     print_table(&r, a->all);
     print_summary(&m, &r);
-    if (fflush(stdout) != 0 || ferror(stdout)) {
-        rc = cli_fail("cannot write to standard output: %s", strerror(errno ? errno : EIO));
+    if ((rc = cli_flush_stdout()) != 0)
         goto done;
-    }
     if (file) {
         /* A failed write sets the stream's error flag, which the commit reports. */
         (void)write_csv(atomic_file_stream(file), &r);
-        rc = atomic_file_commit(file, why, sizeof why);
-        file = NULL;
-        if (rc != 0) {
-            rc = cli_fail("%s", why);
+        if ((rc = cli_commit(&file)) != 0)
             goto done;
-        }
     }
     rc = r.verdict == RB_UNSTABLE ? CLI_EXIT_UNSTABLE : CLI_EXIT_OK;
 
@@ -408,6 +363,6 @@ static int run(int argc, char **argv)
         rc = validate(&a);
     if (rc < 0)
         rc = stability(&a);
-    free(a.sets);
+    cmdline_free(&a.cmd);
     return rc;
 }

@@ -26,6 +26,7 @@
 #include "args.h"
 #include "atomic_file.h"
 #include "cli.h"
+#include "cmdline.h"
 #include "csv.h"
 #include "model_args.h"
 #include "progress.h"
@@ -205,11 +206,8 @@ typedef struct vary {
 enum { DIST_UNIFORM = 1, DIST_NORMAL = 2 };
 
 typedef struct sweep_args {
-    const char *model_path;
-    const char **sets;
-    int nsets;
-    const char **vary_texts;
-    int nvary;
+    cmdline cmd;             /* the model file and the --set list */
+    cmdline_list vary_texts; /* the --vary arguments, in order */
     const char *metrics_text;
     const char *output; /* NULL or "-": stdout */
     const char *threads_text;
@@ -238,60 +236,14 @@ static int bad_value(const char *option, const char *value, const char *expected
 
 static int parse(int argc, char **argv, sweep_args *a)
 {
-    int options_done = 0;
-
-    a->sets = malloc((size_t)argc * sizeof *a->sets);
-    a->vary_texts = malloc((size_t)argc * sizeof *a->vary_texts);
-    if (!a->sets || !a->vary_texts)
-        return cli_fail("out of memory");
-
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i], *value = NULL;
-        const char **slot = NULL;
-        int m = 0;
-
-        if (options_done || arg[0] != '-' || arg[1] == '\0') {
-            if (a->model_path)
-                return cli_usage_error("sweep", "only one model file may be given ('%s', then '%s')",
-                                       a->model_path, arg);
-            a->model_path = arg;
-            continue;
-        }
-        if (strcmp(arg, "--") == 0) {
-            options_done = 1;
-            continue;
-        }
-        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
-            cli_print_usage(&cli_cmd_sweep, stdout);
-            return CLI_EXIT_OK;
-        }
-        {
-            const struct {
-                const char *name;
-                const char **slot;
-            } table[] = {
-                {"--metrics", &a->metrics_text}, {"-o", &a->output},
-                {"--output", &a->output},        {"--threads", &a->threads_text},
-                {"--sample", &a->sample_text},   {"--seed", &a->seed_text},
-                {"--design", &a->design_text},   {"--settle-fraction", &a->settle_text},
-                {"--window", &a->window_text},
-            };
-            for (size_t k = 0; k < sizeof table / sizeof table[0] && !m; k++)
-                if ((m = args_match(argc, argv, &i, table[k].name, &value)) != 0)
-                    slot = table[k].slot;
-            if (!m && (m = args_match(argc, argv, &i, "--set", &value)) > 0)
-                a->sets[a->nsets++] = value;
-            else if (!m && (m = args_match(argc, argv, &i, "--vary", &value)) > 0)
-                a->vary_texts[a->nvary++] = value;
-        }
-        if (m < 0)
-            return cli_usage_error("sweep", "option %s needs a value", arg);
-        if (m == 0)
-            return cli_usage_error("sweep", "unknown option '%s'", arg);
-        if (slot)
-            *slot = value; /* the last of a repeated option wins */
-    }
-    return -1;
+    const cmdline_option options[] = {
+        {"--metrics", .value = &a->metrics_text}, {"-o", .value = &a->output},
+        {"--output", .value = &a->output},        {"--threads", .value = &a->threads_text},
+        {"--sample", .value = &a->sample_text},   {"--seed", .value = &a->seed_text},
+        {"--design", .value = &a->design_text},   {"--settle-fraction", .value = &a->settle_text},
+        {"--window", .value = &a->window_text},   {"--vary", .list = &a->vary_texts},
+    };
+    return cmdline_parse(&a->cmd, &cli_cmd_sweep, argc, argv, options, CMDLINE_COUNT(options));
 }
 
 /* Copies text[0..n-1] without surrounding blanks into a new string (NULL: no memory). */
@@ -703,7 +655,7 @@ static int draw_samples(sweep_args *a)
 
     if (!a->design_mc && !perm)
         return -1;
-    for (int k = 0; k < a->nvary; k++) {
+    for (int k = 0; k < a->vary_texts.n; k++) {
         vary *v = &a->vary[k];
         rng g;
         if (!(v->draws = malloc((size_t)n * sizeof *v->draws))) {
@@ -764,13 +716,12 @@ static int validate(sweep_args *a)
 {
     int rc;
 
-    if (a->nvary == 0)
+    if (a->vary_texts.n == 0)
         return cli_usage_error("sweep", "no --vary KEY=LIST given");
     if (!a->metrics_text)
         return cli_usage_error("sweep", "no --metrics LIST given");
-    for (int s = 0; s < a->nsets; s++)
-        if (model_args_check_set(a->sets[s]) != 0)
-            return bad_value("--set", a->sets[s], "expected SECTION.KEY=VALUE, e.g. beam.length=2");
+    if ((rc = cmdline_check_sets(&a->cmd, "beam.length=2")) >= 0)
+        return rc;
     if (a->output && !*a->output)
         return bad_value("-o", a->output, "expected a file name, or - for stdout");
     if (a->threads_text) {
@@ -826,12 +777,12 @@ static int validate(sweep_args *a)
         return cli_usage_error("sweep", "the metric tip_max_window needs --window A:B");
     }
 
-    if (!(a->vary = calloc((size_t)a->nvary, sizeof *a->vary)))
+    if (!(a->vary = calloc((size_t)a->vary_texts.n, sizeof *a->vary)))
         return cli_fail("out of memory");
     a->ncases = 1;
-    for (int k = 0; k < a->nvary; k++) {
+    for (int k = 0; k < a->vary_texts.n; k++) {
         vary *v = &a->vary[k];
-        const char *text = a->vary_texts[k], *eq = strchr(text, '=');
+        const char *text = a->vary_texts.item[k], *eq = strchr(text, '=');
         const char *type;
         char why[256] = "";
         char *key;
@@ -887,7 +838,7 @@ static int validate(sweep_args *a)
 static void args_free(sweep_args *a)
 {
     if (a->vary) {
-        for (int k = 0; k < a->nvary; k++) {
+        for (int k = 0; k < a->vary_texts.n; k++) {
             vary *v = &a->vary[k];
             for (int j = 0; j < v->n; j++) {
                 free(v->values ? v->values[j] : NULL);
@@ -900,8 +851,8 @@ static void args_free(sweep_args *a)
     }
     free(a->vary);
     free(a->metrics);
-    free(a->sets);
-    free(a->vary_texts);
+    cmdline_free(&a->cmd);
+    free(a->vary_texts.item);
 }
 
 /* ---- one case ------------------------------------------------------------------------------- */
@@ -936,11 +887,11 @@ static char *assignment(const vary *v, int j)
 static void case_indices(const sweep_args *a, long c, int *idx)
 {
     if (a->nsample > 0) {
-        for (int k = 0; k < a->nvary; k++)
+        for (int k = 0; k < a->vary_texts.n; k++)
             idx[k] = (int)c;
         return;
     }
-    for (int k = a->nvary - 1; k >= 0; k--) {
+    for (int k = a->vary_texts.n - 1; k >= 0; k--) {
         idx[k] = (int)(c % a->vary[k].n);
         c /= a->vary[k].n;
     }
@@ -956,9 +907,10 @@ static void set_error(case_result *r, rb_status st, const rb_error *err)
 /* Computes case c into r. Thread-safe: touches only r (and the library's own handles). */
 static void compute_case(const sweep_args *a, long c, case_result *r)
 {
-    int nsets = a->nsets + a->nvary, *idx = malloc((size_t)a->nvary * sizeof *idx);
+    int nsets = a->cmd.sets.n + a->vary_texts.n;
+    int *idx = malloc((size_t)a->vary_texts.n * sizeof *idx);
     const char **sets = malloc((size_t)nsets * sizeof *sets);
-    char **owned = calloc((size_t)a->nvary, sizeof *owned);
+    char **owned = calloc((size_t)a->vary_texts.n, sizeof *owned);
     rb_error err = {RB_OK, ""};
     model_args m;
     rb_status st;
@@ -972,17 +924,17 @@ static void compute_case(const sweep_args *a, long c, case_result *r)
         goto done;
     }
     case_indices(a, c, idx);
-    for (int s = 0; s < a->nsets; s++)
-        sets[s] = a->sets[s];
-    for (int k = 0; k < a->nvary; k++) {
+    for (int s = 0; s < a->cmd.sets.n; s++)
+        sets[s] = a->cmd.sets.item[s];
+    for (int k = 0; k < a->vary_texts.n; k++) {
         if (!(owned[k] = assignment(&a->vary[k], idx[k]))) {
             r->err.status = RB_ERR_NOMEM;
             snprintf(r->err.message, sizeof r->err.message, "out of memory");
             goto done;
         }
-        sets[a->nsets + k] = owned[k];
+        sets[a->cmd.sets.n + k] = owned[k];
     }
-    if ((st = model_args_load(&m, a->model_path, sets, nsets, &err)) != RB_OK) {
+    if ((st = model_args_load(&m, a->cmd.model_path, sets, nsets, &err)) != RB_OK) {
         set_error(r, st, &err);
         goto done;
     }
@@ -1070,7 +1022,7 @@ static void compute_case(const sweep_args *a, long c, case_result *r)
 done:
     model_args_release(&m);
     if (owned)
-        for (int k = 0; k < a->nvary; k++)
+        for (int k = 0; k < a->vary_texts.n; k++)
             free(owned[k]);
     free(owned);
     free(sets);
@@ -1102,7 +1054,7 @@ static void put_field(FILE *out, const char *s)
 static void write_header(FILE *out, const sweep_args *a)
 {
     fputs("case", out);
-    for (int k = 0; k < a->nvary; k++) {
+    for (int k = 0; k < a->vary_texts.n; k++) {
         putc(',', out);
         put_field(out, a->vary[k].key);
     }
@@ -1114,12 +1066,12 @@ static void write_header(FILE *out, const sweep_args *a)
 static void write_row(FILE *out, const sweep_args *a, long c, const case_result *r)
 {
     char buf[CSV_DOUBLE_SIZE];
-    int idx[64], *ip = a->nvary <= 64 ? idx : malloc((size_t)a->nvary * sizeof *ip);
+    int idx[64], *ip = a->vary_texts.n <= 64 ? idx : malloc((size_t)a->vary_texts.n * sizeof *ip);
 
     fprintf(out, "%ld", c + 1);
     if (ip) {
         case_indices(a, c, ip);
-        for (int k = 0; k < a->nvary; k++) {
+        for (int k = 0; k < a->vary_texts.n; k++) {
             putc(',', out);
             const vary *v = &a->vary[k];
             put_field(out, v->columns ? v->columns[ip[k]] : csv_double(buf, v->draws[ip[k]]));
@@ -1195,7 +1147,7 @@ static int check_keys(const sweep_args *a)
 
     if (st != RB_OK)
         return cli_fail_lib(st, &err);
-    for (int k = 0; k < a->nvary && rc == 0; k++) {
+    for (int k = 0; k < a->vary_texts.n && rc == 0; k++) {
         char *s = assignment(&a->vary[k], 0);
         if (!s) {
             rc = cli_fail("out of memory");
@@ -1221,10 +1173,10 @@ static int prepare(const sweep_args *a, atomic_file **file, FILE **out)
         rb_error err = {RB_OK, ""};
         rb_model *model = NULL;
         rb_status st = rb_model_create(&model, &err);
-        if (st == RB_OK && a->model_path)
-            st = rb_model_read_ini(model, a->model_path, &err);
-        for (int s = 0; st == RB_OK && s < a->nsets; s++)
-            st = rb_model_set(model, a->sets[s], &err);
+        if (st == RB_OK && a->cmd.model_path)
+            st = rb_model_read_ini(model, a->cmd.model_path, &err);
+        for (int s = 0; st == RB_OK && s < a->cmd.sets.n; s++)
+            st = rb_model_set(model, a->cmd.sets.item[s], &err);
         rb_model_destroy(model);
         if (st != RB_OK)
             return cli_fail_lib(st, &err);
@@ -1298,7 +1250,7 @@ static int sweep(sweep_args *a, const sweep_comm *comm, int status)
     study_progress sp;
     sweep_sender *sender = NULL;
     case_result *rows = NULL;
-    char *inbox = NULL, why[512];
+    char *inbox = NULL;
     size_t inbox_cap = 0;
     long block, nblocks, failed = 0;
     int rc, v[4], write_failed = 0, root = comm->rank == 0;
@@ -1392,9 +1344,7 @@ static int sweep(sweep_args *a, const sweep_comm *comm, int status)
         if (ferror(out) || (!file && fflush(stdout) != 0))
             write_failed = 1;
         if (file) {
-            rc = atomic_file_commit(file, why, sizeof why);
-            file = NULL;
-            rc = rc != 0 ? cli_fail("%s", why) : CLI_EXIT_OK;
+            rc = cli_commit(&file);
         } else if (write_failed) {
             rc = cli_fail("cannot write to standard output: %s", strerror(errno ? errno : EIO));
         }

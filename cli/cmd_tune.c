@@ -16,14 +16,16 @@
 #include "args.h"
 #include "atomic_file.h"
 #include "cli.h"
+#include "cmdline.h"
 #include "model_args.h"
 #include "progress.h"
 
 static const char usage[] =
     "Usage: rotbeam tune [MODEL.ini] --gains LIST --speeds LIST [options]\n"
     "\n"
-    "Finds controller gains that maximise the worst damping of the ideal closed loop\n"
-    "(the eigenvalues of 'rotbeam stability') over the given hub speeds, subject to\n"
+    "Finds controller gains that maximise the worst damping of the closed loop (the\n"
+    "eigenvalues of 'rotbeam stability': ideal, or the sampled-data loop when\n"
+    "control.sample_time > 0) over the given hub speeds, subject to\n"
     "stability at every speed and to bounds, with NLopt's derivative-free optimisers\n"
     "from several starts. Tuning a mef.* gain turns MEF on (hub free), ppf.gain PPF.\n"
     "\n"
@@ -77,13 +79,10 @@ const cli_command cli_cmd_tune = {"tune", run, "controller gains that maximise t
                                   usage};
 
 typedef struct tune_args {
-    const char *model_path;
-    const char **sets;
-    int nsets;
+    cmdline cmd; /* the model file and the --set list */
     const char *output;
     const char *gains_text, *speeds_text;
-    const char **bounds;
-    int nbounds;
+    cmdline_list bounds; /* the --bounds arguments, in order */
     rb_tune_objective objective;
     int modes;
     rb_tune_algorithm algorithm;
@@ -105,43 +104,26 @@ static int bad_value(const char *option, const char *value, const char *expected
     return cli_usage_error("tune", "invalid value '%s' for %s: %s", value, option, expected);
 }
 
+/* Splits the command line into tune_args; the options with a number or a word as their value
+ * are checked as they come. Returns -1 to go on, else an exit status. */
 static int parse(int argc, char **argv, tune_args *a)
 {
-    int options_done = 0;
-    a->sets = malloc((size_t)argc * sizeof *a->sets);
-    a->bounds = malloc((size_t)argc * sizeof *a->bounds);
-    if (!a->sets || !a->bounds)
-        return cli_fail("out of memory");
+    const cmdline_option options[] = {
+        {"--bounds", .list = &a->bounds},  {"-o", .value = &a->output},
+        {"--output", .value = &a->output}, {"--gains", .value = &a->gains_text},
+        {"--speeds", .value = &a->speeds_text},
+    };
+
+    a->cmd.command = &cli_cmd_tune;
     for (int i = 1; i < argc; i++) {
         const char *arg = argv[i], *v = NULL;
-        int m = 0;
-        if (options_done || arg[0] != '-' || arg[1] == '\0') {
-            if (a->model_path)
-                return cli_usage_error("tune", "only one model file may be given ('%s', then '%s')",
-                                       a->model_path, arg);
-            a->model_path = arg;
+        int m, rc = cmdline_next(&a->cmd, argc, argv, &i, options, CMDLINE_COUNT(options));
+        if (rc != CMDLINE_UNKNOWN) {
+            if (rc >= 0)
+                return rc;
             continue;
         }
-        if (strcmp(arg, "--") == 0) {
-            options_done = 1;
-            continue;
-        }
-        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
-            cli_print_usage(&cli_cmd_tune, stdout);
-            return CLI_EXIT_OK;
-        }
-        if ((m = args_match(argc, argv, &i, "--set", &v)) > 0)
-            a->sets[a->nsets++] = v;
-        else if (m == 0 && (m = args_match(argc, argv, &i, "--bounds", &v)) > 0)
-            a->bounds[a->nbounds++] = v;
-        else if (m == 0 && ((m = args_match(argc, argv, &i, "-o", &v)) > 0 ||
-                            (m == 0 && (m = args_match(argc, argv, &i, "--output", &v)) > 0)))
-            a->output = v;
-        else if (m == 0 && (m = args_match(argc, argv, &i, "--gains", &v)) > 0)
-            a->gains_text = v;
-        else if (m == 0 && (m = args_match(argc, argv, &i, "--speeds", &v)) > 0)
-            a->speeds_text = v;
-        else if (m == 0 && (m = args_match(argc, argv, &i, "--objective", &v)) > 0) {
+        if ((m = args_match(argc, argv, &i, "--objective", &v)) > 0) {
             static const char *const w[] = {"damping", "decay"};
             int k = args_parse_choice(v, w, 2);
             if (k < 0)
@@ -176,10 +158,8 @@ static int parse(int argc, char **argv, tune_args *a)
                 return bad_value("--seed", v, "expected an integer 0..2^63");
             a->seed = s;
         }
-        if (m < 0)
-            return cli_usage_error("tune", "option %s needs a value", arg);
-        if (m == 0)
-            return cli_usage_error("tune", "unknown option '%s'", arg);
+        if (m <= 0)
+            return cmdline_option_error(&cli_cmd_tune, arg, m);
     }
     return -1;
 }
@@ -197,9 +177,9 @@ static int validate(tune_args *a)
     char why[256];
     static const char gains_expected[] =
         "expected a comma list of mef.g1, mef.g2, mef.g3, ppf.gain (each at most once)";
-    for (int s = 0; s < a->nsets; s++)
-        if (model_args_check_set(a->sets[s]) != 0)
-            return bad_value("--set", a->sets[s], "expected SECTION.KEY=VALUE, e.g. motion.speed=0.3");
+    int rc = cmdline_check_sets(&a->cmd, "motion.speed=0.3");
+    if (rc >= 0)
+        return rc;
     if (!a->gains_text)
         return cli_usage_error("tune", "--gains is required: a comma list of mef.g1, mef.g2, mef.g3, ppf.gain");
     if (!a->speeds_text)
@@ -228,8 +208,8 @@ static int validate(tune_args *a)
     if (args_parse_speeds(a->speeds_text, ARGS_MAX_SPEEDS, &a->speeds, &a->nspeeds, why, sizeof why) != 0)
         return bad_value("--speeds", a->speeds_text, why);
     int bounded[RB_TUNE_MAX_GAINS] = {0};
-    for (int b = 0; b < a->nbounds; b++) {
-        const char *t = a->bounds[b], *eq = strchr(t, '='), *colon = eq ? strchr(eq, ':') : NULL;
+    for (int b = 0; b < a->bounds.n; b++) {
+        const char *t = a->bounds.item[b], *eq = strchr(t, '='), *colon = eq ? strchr(eq, ':') : NULL;
         static const char expected[] = "expected KEY=LO:HI with KEY one of the --gains, finite numbers, "
                                        "LO < HI (LO or HI may be empty: the default)";
         char name[32], lo[64], hi[64];
@@ -272,9 +252,9 @@ static void write_model(FILE *f, const tune_args *a, const model_args *m, const 
     const rb_params *p = &m->params;
     const rb_control_options *c = &o->control;
     fprintf(f, "; written by rotbeam %s tune: the model%s%s with the tuned gains", rb_version(),
-            a->model_path ? " " : "", a->model_path ? a->model_path : " (built-in defaults)");
-    if (a->nsets)
-        fprintf(f, " and %d --set", a->nsets);
+            a->cmd.model_path ? " " : "", a->cmd.model_path ? a->cmd.model_path : " (built-in defaults)");
+    if (a->cmd.sets.n)
+        fprintf(f, " and %d --set", a->cmd.sets.n);
     fprintf(f, ";\n; every key written out. Tuned: ");
     for (int k = 0; k < a->ngains; k++)
         fprintf(f, "%s%s", k ? ", " : "", rb_tune_gain_name(a->gain[k]));
@@ -330,7 +310,8 @@ static int tune(tune_args *a)
     int rc = CLI_EXIT_FAILURE;
     progress bar;
 
-    if ((st = model_args_load(&m, a->model_path, a->sets, a->nsets, &err)) != RB_OK)
+    st = model_args_load(&m, a->cmd.model_path, a->cmd.sets.item, a->cmd.sets.n, &err);
+    if (st != RB_OK)
         return cli_fail_lib(st, &err);
     if (a->output && !(file = atomic_file_open(a->output, why, sizeof why))) {
         rc = cli_fail("%s", why);
@@ -490,11 +471,7 @@ static int tune(tune_args *a)
         }
         printf("wrote %s\n", a->output);
     }
-    if (fflush(stdout) != 0 || ferror(stdout)) {
-        rc = cli_fail("cannot write to standard output: %s", strerror(errno ? errno : EIO));
-        goto done;
-    }
-    rc = CLI_EXIT_OK;
+    rc = cli_flush_stdout();
     goto done;
 lib_fail:
     rc = cli_fail_lib(st, &err);
@@ -525,8 +502,8 @@ static int run(int argc, char **argv)
         rc = validate(&a);
     if (rc < 0)
         rc = tune(&a);
-    free(a.sets);
-    free(a.bounds);
+    cmdline_free(&a.cmd);
+    free(a.bounds.item);
     free(a.speeds);
     return rc;
 }
