@@ -16,78 +16,17 @@
 # Prints one line per failure and a closing "N passed, M failed"; exits 1 on any failure.
 set -u
 
-bin=${1:?usage: cli_control.sh <rotbeam binary> <tests/data dir>}
-data=${2:-}
-if [ ! -x "$bin" ] || [ ! -d "$data" ]; then
-    echo "cli_control.sh: '$bin' is not an executable or '$data' is not a directory"
-    echo "0 passed, 1 failed"
-    exit 1
-fi
-
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/rotbeam-cli-control.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-
-passed=0
-failed=0
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+harness_start required "$@"
+run_timeout=300 # s, each run of the tool
 EV_HEADER=index,re,im,frequency_rad_s,frequency_hz,damping_ratio,rigid
 # The Table 1 system, simplified model, at 0.3 rad/s with the paper's case-2 gains but g3.
 CASE2=(--set model.type=simplified --set motion.speed=0.3 --set ppf.enabled=true
     --set mef.enabled=true --set mef.g1=90 --set mef.g2=30)
 
-# ---- helpers --------------------------------------------------------------------------------
+# ---- helpers (and tests/lib.sh) ---------------------------------------------------------------
 
-# run ARGS...: runs the tool (stdin from /dev/null, at most 300 s); sets rc, out, err.
-run() {
-    timeout 300 "$bin" "$@" </dev/null >"$tmp/stdout" 2>"$tmp/stderr"
-    rc=$?
-    out=$(cat "$tmp/stdout")
-    err=$(cat "$tmp/stderr")
-}
-
-pass() { passed=$((passed + 1)); }
-fail() {
-    failed=$((failed + 1))
-    echo "FAIL: $1"
-    if [ -n "${2:-}" ]; then echo "      $2"; fi
-}
-
-expect_rc() {
-    if [ "$rc" -eq "$2" ]; then pass; else fail "$1: exit status $rc, expected $2" "stderr: $err"; fi
-}
-expect_eq() {
-    if [ "$2" = "$3" ]; then pass; else fail "$1: got '$2', expected '$3'"; fi
-}
-# expect_err NAME TEXT...: stderr contains every TEXT (fixed strings).
-expect_err() {
-    local name=$1 t
-    shift
-    for t in "$@"; do
-        if grep -qF -- "$t" "$tmp/stderr"; then pass; else fail "$name: stderr lacks '$t'" "stderr: $err"; fi
-    done
-}
-# expect_out NAME TEXT...: stdout contains every TEXT (fixed strings).
-expect_out() {
-    local name=$1 t
-    shift
-    for t in "$@"; do
-        if grep -qF -- "$t" "$tmp/stdout"; then pass; else fail "$name: stdout lacks '$t'" "$(tail -n 5 "$tmp/stdout")"; fi
-    done
-}
-# usage_error NAME TEXT ARGS...: exit status 2, TEXT on stderr, nothing on stdout.
-usage_error() {
-    local name=$1 text=$2
-    shift 2
-    run "$@"
-    expect_rc "$name" 2
-    expect_err "$name" "$text"
-    expect_eq "$name: stdout" "$out" ""
-}
-# expect_awk NAME FILE PROGRAM: PROGRAM (awk -F,) sets bad=1 on a bad row of FILE.
-expect_awk() {
-    if awk -F, "$3"' END { exit bad }' "$2" 2>/dev/null; then pass; else
-        fail "$1" "$(head -n 4 "$2" 2>&1 | cut -c 1-200)"
-    fi
-}
 # The verdict: the last line of stdout.
 verdict() { tail -n 1 "$tmp/stdout"; }
 # expect_verdict NAME WORD...: the last line is "verdict: W" for one of the WORDs.
@@ -102,10 +41,6 @@ expect_verdict() {
         fi
     done
     fail "$name: last line '$v', expected verdict: $*"
-}
-# no_temp NAME PATH: no temporary PATH.tmp.* left.
-no_temp() {
-    if compgen -G "$2.tmp.*" >/dev/null; then fail "$1: temporary file left: $(compgen -G "$2.tmp.*")"; else pass; fi
 }
 rows_of() { grep -c . "$1" 2>/dev/null; }                                  # lines of a file
 cols_of() { awk -F, '{ if (NR == 1) n = NF; else if (NF != n) n = -1 } END { print n }' "$1" 2>/dev/null; }
@@ -341,5 +276,4 @@ else
     pass
 fi
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -2,13 +2,14 @@
 # cmake --install into a temporary prefix, then build and run a small program against the
 # installed header, library and pkg-config file, and run the installed CLI.
 # Usage: bash tests/cli_install.sh <rotbeam binary> <tests/data dir>
+# Prints one line per failure and a closing "N passed, M failed"; exits 1 on any failure.
 set -u
-bin=$1
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+harness_start none "$@"
 build=$(dirname "$bin")
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-check() { if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: $*"; fi; }
+# check COMMAND...: COMMAND succeeds.
+check() { if "$@"; then pass; else fail "$*"; fi; }
 
 check cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
 check test -f "$tmp/prefix/include/rotbeam.h"
@@ -38,5 +39,4 @@ flags=$(PKG_CONFIG_PATH=$(dirname "$pc") pkg-config --static --cflags --libs rot
 check cc -std=c17 -o "$tmp/use" "$tmp/use.c" $flags
 check "$tmp/use"
 check "$tmp/prefix/bin/rotbeam" version
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

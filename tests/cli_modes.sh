@@ -6,85 +6,20 @@
 # Prints one line per failure and a closing "N passed, M failed"; exits 1 on any failure.
 set -u
 
-bin=${1:?usage: cli_modes.sh <rotbeam binary> <tests/data dir>}
-data=${2:-}
-if [ ! -x "$bin" ] || { [ -n "$data" ] && [ ! -d "$data" ]; }; then
-    echo "cli_modes.sh: '$bin' is not an executable or '$data' is not a directory"
-    echo "0 passed, 1 failed"
-    exit 1
-fi
-
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/rotbeam-cli-modes.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-
-passed=0
-failed=0
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+harness_start optional "$@"
+run_timeout=60 # s, each run of the tool
 HEADER=speed_rad_s,mode,frequency_rad_s,frequency_hz,lambda,omega_bar,branch,field
 HEADER=$HEADER,axial_fraction,mac,ambiguous
-PNG_MAGIC=89504e47
-
-# ---- helpers --------------------------------------------------------------------------------
-
-# run ARGS...: runs the tool (stdin from /dev/null, at most 60 s); sets rc, out, err.
-run() {
-    timeout 60 "$bin" "$@" </dev/null >"$tmp/stdout" 2>"$tmp/stderr"
-    rc=$?
-    out=$(cat "$tmp/stdout")
-    err=$(cat "$tmp/stderr")
-}
-
-pass() { passed=$((passed + 1)); }
-fail() {
-    failed=$((failed + 1))
-    echo "FAIL: $1"
-    if [ -n "${2:-}" ]; then echo "      $2"; fi
-}
-
-# expect_rc NAME CODE: the last run exited with CODE.
-expect_rc() {
-    if [ "$rc" -eq "$2" ]; then pass; else fail "$1: exit status $rc, expected $2" "stderr: $err"; fi
-}
-
-# expect_eq NAME GOT WANTED
-expect_eq() {
-    if [ "$2" = "$3" ]; then pass; else fail "$1: got '$2', expected '$3'"; fi
-}
-
-# expect_err NAME TEXT...: the last run's stderr contains every TEXT (fixed strings).
-expect_err() {
-    local name=$1 t
-    shift
-    for t in "$@"; do
-        if grep -qF -- "$t" "$tmp/stderr"; then pass; else fail "$name: stderr lacks '$t'" "stderr: $err"; fi
-    done
-}
-
-# usage_error NAME TEXT ARGS...: exit status 2, TEXT on stderr, nothing on stdout.
-usage_error() {
-    local name=$1 text=$2
-    shift 2
-    run "$@"
-    expect_rc "$name" 2
-    expect_err "$name" "$text"
-    expect_eq "$name: stdout" "$out" ""
-}
-
-# expect_awk NAME FILE PROGRAM: PROGRAM (awk -F,) sets bad=1 on a bad row of FILE.
-expect_awk() {
-    if awk -F, "$3"' END { exit bad }' "$2" 2>/dev/null; then pass; else
-        fail "$1" "$(head -n 4 "$2" 2>&1)"
-    fi
-}
 
 rows_of() { printf '%s\n' "$1" | tail -n +2 | grep -c .; }                  # data rows of CSV text
-rows_in() { rows_of "$(cat "$1" 2>/dev/null)"; }                              # ... of a CSV file
 speeds_of() { printf '%s\n' "$1" | tail -n +2 | cut -d, -f1 | uniq | xargs; } # distinct speeds
-magic_of() { head -c 4 "$1" 2>/dev/null | od -An -tx1 | tr -d ' \n'; }       # first 4 bytes, hex
 
 # no_file NAME PATH: neither PATH nor a temporary PATH.tmp.* exists (after a failed run).
 no_file() {
-    if [ ! -e "$2" ]; then pass; else fail "$1: '$2' exists"; fi
-    if compgen -G "$2.tmp.*" >/dev/null; then fail "$1: temporary file left: $(compgen -G "$2.tmp.*")"; else pass; fi
+    expect_absent "$1" "$2"
+    no_temp "$1" "$2"
 }
 
 # ---- dispatch: commands, help, version -------------------------------------------------------
@@ -168,7 +103,7 @@ expect_rc "-o" 0
 expect_eq "-o: stdout" "$out" ""
 expect_eq "-o: header" "$(head -n 1 "$csv" 2>&1)" "$HEADER"
 expect_eq "-o: rows (5 speeds x 3 modes)" "$(rows_in "$csv")" 15
-if compgen -G "$csv.tmp.*" >/dev/null; then fail "-o: temporary file left"; else pass; fi
+no_temp "-o" "$csv"
 expect_awk "-o: a field out of its range" "$csv" 'NR > 1 && (NF != 11 || $2 < 1 || $2 > 3 ||
     ($8 != "transverse" && $8 != "axial") || ($11 != 0 && $11 != 1) || $3 <= 0 || $7 < 1) { bad = 1 }'
 expect_awk "-o: modes not ranked 1..3 by ascending frequency" "$csv" \
@@ -283,5 +218,4 @@ for opts in "--hub free" "--plane flapwise" "--model full" "--hub free --model f
     expect_eq "$opts: rows" "$(rows_of "$out")" 4
 done
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -7,59 +7,14 @@
 # Prints one line per failure and a closing "N passed, M failed"; exits 1 on any failure.
 set -u
 
-bin=${1:?usage: cli_paper.sh <rotbeam binary> <tests/data dir>}
-data=${2:-}
-if [ ! -x "$bin" ] || { [ -n "$data" ] && [ ! -d "$data" ]; }; then
-    echo "cli_paper.sh: '$bin' is not an executable or '$data' is not a directory"
-    echo "0 passed, 1 failed"
-    exit 1
-fi
-
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/rotbeam-cli-paper.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-
-passed=0
-failed=0
-PNG_MAGIC=89504e47
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+harness_start optional "$@"
+run_timeout=300 # s, each run of the tool
 SPEEDS="0.3 1 3 4.5"
 FIGURES="fig3_speed_0.3.png fig4_speed_1.png fig5_speed_3.png fig6_speed_4.5.png"
 
-# ---- helpers --------------------------------------------------------------------------------
-
-# run ARGS...: runs the tool (stdin from /dev/null, at most 300 s); sets rc, out, err.
-run() {
-    timeout 300 "$bin" "$@" </dev/null >"$tmp/stdout" 2>"$tmp/stderr"
-    rc=$?
-    out=$(cat "$tmp/stdout")
-    err=$(cat "$tmp/stderr")
-}
-
-pass() { passed=$((passed + 1)); }
-fail() {
-    failed=$((failed + 1))
-    echo "FAIL: $1"
-    if [ -n "${2:-}" ]; then echo "      $2"; fi
-}
-
-expect_rc() {
-    if [ "$rc" -eq "$2" ]; then pass; else fail "$1: exit status $rc, expected $2" "stderr: $err"; fi
-}
-expect_eq() {
-    if [ "$2" = "$3" ]; then pass; else fail "$1: got '$2', expected '$3'"; fi
-}
-# expect_in NAME TEXT FIXED-STRING
-expect_in() {
-    if grep -qF -- "$3" <<<"$2"; then pass; else fail "$1: lacks '$3'" "$(head -c 600 <<<"$2")"; fi
-}
-usage_error() {
-    local name=$1 text=$2
-    shift 2
-    run "$@"
-    expect_rc "$name" 2
-    expect_in "$name: stderr" "$err" "$text"
-    expect_eq "$name: stdout" "$out" ""
-}
-magic_of() { head -c 4 "$1" 2>/dev/null | od -An -tx1 | tr -d ' \n'; }
+# ---- helpers (and tests/lib.sh) ---------------------------------------------------------------
 
 # col FILE NAME: the 1-based index of column NAME in the header of CSV FILE (empty if none).
 col() { head -n 1 "$1" | tr ',' '\n' | grep -nx -- "$2" | cut -d: -f1; }
@@ -200,7 +155,7 @@ expect_in "stdout: figures" "$out" "$dir/fig3_speed_0.3.png"
 
 # The output does not depend on the number of threads (nor on the schedule).
 run2="$tmp/one"
-OMP_NUM_THREADS=1 timeout 300 "$bin" paper -o "$run2" --quiet </dev/null >"$tmp/stdout1" 2>"$tmp/stderr1"
+OMP_NUM_THREADS=1 timeout "$run_timeout" "$bin" paper -o "$run2" --quiet </dev/null >"$tmp/stdout1" 2>"$tmp/stderr1"
 rc=$?
 err=$(cat "$tmp/stderr1")
 expect_rc "paper on one thread" 0
@@ -212,5 +167,4 @@ if diff <(sed "s|$dir|D|g" "$tmp/stdout") <(sed "s|$run2|D|g" "$tmp/stdout1") >/
     fail "stdout differs between 1 thread and the default"
 fi
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -8,90 +8,22 @@
 # Prints one line per failure and a closing "N passed, M failed"; exits 1 on any failure.
 set -u
 
-bin=${1:?usage: cli_simulate.sh <rotbeam binary> <tests/data dir>}
-data=${2:-}
-if [ ! -x "$bin" ] || [ ! -d "$data" ]; then
-    echo "cli_simulate.sh: '$bin' is not an executable or '$data' is not a directory"
-    echo "0 passed, 1 failed"
-    exit 1
-fi
-
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/rotbeam-cli-simulate.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-
-passed=0
-failed=0
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+harness_start required "$@"
+run_timeout=120 # s, each run of the tool
 HEADER=t,tip_deflection,tip_axial,hub_angle,hub_speed,hub_acceleration,hub_torque,root_shear
 HEADER=$HEADER,root_moment,energy,angular_momentum,ppf_moment,filter_state,mef_torque
-PNG_MAGIC=89504e47
 # A short, cheap run: 0, 0.1, ..., 0.5 s on 4 elements (6 rows).
 SHORT=(--set output.duration=0.5 --set output.step=0.1 --set mesh.elements=4)
 
-# ---- helpers --------------------------------------------------------------------------------
+# ---- helpers (and tests/lib.sh) ---------------------------------------------------------------
 
-# run ARGS...: runs the tool (stdin from /dev/null, at most 120 s); sets rc, out, err.
-run() {
-    timeout 120 "$bin" "$@" </dev/null >"$tmp/stdout" 2>"$tmp/stderr"
-    rc=$?
-    out=$(cat "$tmp/stdout")
-    err=$(cat "$tmp/stderr")
-}
-
-pass() { passed=$((passed + 1)); }
-fail() {
-    failed=$((failed + 1))
-    echo "FAIL: $1"
-    if [ -n "${2:-}" ]; then echo "      $2"; fi
-}
-
-# expect_rc NAME CODE: the last run exited with CODE.
-expect_rc() {
-    if [ "$rc" -eq "$2" ]; then pass; else fail "$1: exit status $rc, expected $2" "stderr: $err"; fi
-}
-
-# expect_eq NAME GOT WANTED
-expect_eq() {
-    if [ "$2" = "$3" ]; then pass; else fail "$1: got '$2', expected '$3'"; fi
-}
-
-# expect_err NAME TEXT...: the last run's stderr contains every TEXT (fixed strings).
-expect_err() {
-    local name=$1 t
-    shift
-    for t in "$@"; do
-        if grep -qF -- "$t" "$tmp/stderr"; then pass; else fail "$name: stderr lacks '$t'" "stderr: $err"; fi
-    done
-}
-
-# usage_error NAME TEXT ARGS...: exit status 2, TEXT on stderr, nothing on stdout.
-usage_error() {
-    local name=$1 text=$2
-    shift 2
-    run "$@"
-    expect_rc "$name" 2
-    expect_err "$name" "$text"
-    expect_eq "$name: stdout" "$out" ""
-}
-
-# expect_awk NAME FILE PROGRAM: PROGRAM (awk -F,) sets bad=1 on a bad row of FILE.
-expect_awk() {
-    if awk -F, "$3"' END { exit bad }' "$2" 2>/dev/null; then pass; else
-        fail "$1" "$(head -n 4 "$2" 2>&1)"
-    fi
-}
-
-rows_in() { tail -n +2 "$1" 2>/dev/null | grep -c .; }                   # data rows of a CSV file
 header_of() { head -n 1 "$1" 2>/dev/null; }
-magic_of() { head -c 4 "$1" 2>/dev/null | od -An -tx1 | tr -d ' \n'; } # first 4 bytes, hex
-
-# no_temp NAME PATH: no temporary PATH.tmp.* is left.
-no_temp() {
-    if compgen -G "$2.tmp.*" >/dev/null; then fail "$1: temporary file left: $(compgen -G "$2.tmp.*")"; else pass; fi
-}
 # no_file NAME PATH: neither PATH, nor PATH.partial, nor a temporary PATH.tmp.* exists.
 no_file() {
-    if [ ! -e "$2" ]; then pass; else fail "$1: '$2' exists"; fi
-    if [ ! -e "$2.partial" ]; then pass; else fail "$1: '$2.partial' exists"; fi
+    expect_absent "$1" "$2"
+    expect_absent "$1" "$2.partial"
     no_temp "$1" "$2"
 }
 
@@ -290,5 +222,4 @@ else
     pass
 fi
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

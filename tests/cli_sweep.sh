@@ -9,47 +9,11 @@
 # Prints one line per failure and a closing "N passed, M failed"; exits 1 on any failure.
 set -u
 
-bin=${1:?usage: cli_sweep.sh <rotbeam binary> <tests/data dir>}
-data=${2:-}
-if [ ! -x "$bin" ] || { [ -n "$data" ] && [ ! -d "$data" ]; }; then
-    echo "cli_sweep.sh: '$bin' is not an executable or '$data' is not a directory"
-    echo "0 passed, 1 failed"
-    exit 1
-fi
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+harness_start optional "$@"
+run_timeout=120 # s, each run of the tool
 
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/rotbeam-cli-sweep.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-
-passed=0
-failed=0
-
-# run ARGS...: runs the tool (stdin from /dev/null, at most 120 s); sets rc, out, err.
-run() {
-    timeout 120 "$bin" "$@" </dev/null >"$tmp/stdout" 2>"$tmp/stderr"
-    rc=$?
-    out=$(cat "$tmp/stdout")
-    err=$(cat "$tmp/stderr")
-}
-
-pass() { passed=$((passed + 1)); }
-fail() {
-    failed=$((failed + 1))
-    echo "FAIL: $1"
-    if [ -n "${2:-}" ]; then echo "      $2"; fi
-}
-expect_rc() {
-    if [ "$rc" -eq "$2" ]; then pass; else fail "$1: exit status $rc, expected $2" "stderr: $err"; fi
-}
-expect_eq() {
-    if [ "$2" = "$3" ]; then pass; else fail "$1: got '$2', expected '$3'"; fi
-}
-expect_err() {
-    local name=$1 t
-    shift
-    for t in "$@"; do
-        if grep -qF -- "$t" "$tmp/stderr"; then pass; else fail "$name: stderr lacks '$t'" "stderr: $err"; fi
-    done
-}
 # close A B: A and B agree to 1e-12 relative (as numbers).
 close() {
     awk -v a="$1" -v b="$2" 'BEGIN { d = a - b; if (d < 0) d = -d; m = (a < 0 ? -a : a);
@@ -391,15 +355,12 @@ run sweep --vary beam.length=1,-1 --metrics omega1 --threads 2
 expect_err "summary line" "rotbeam sweep: 2 cases (1 failed) in " "1 MPI rank x 2 threads" "cases/s"
 if command -v script >/dev/null 2>&1; then
     # script(1) gives the tool a terminal; 400 stability cases at 30 elements take over 0.5 s
-    timeout 120 script -qec "$bin sweep --set model.type=simplified --set mesh.elements=30 \
-        --vary motion.speed=0:0.01:3.99 --metrics verdict --threads 1 -o $tmp/tty.csv" \
-        "$tmp/typescript" </dev/null >/dev/null 2>&1
-    rc=$?
+    run_tty "$bin sweep --set model.type=simplified --set mesh.elements=30 \
+        --vary motion.speed=0:0.01:3.99 --metrics verdict --threads 1 -o $tmp/tty.csv"
     expect_rc "progress bar run" 0
     if grep -aq 'sweep \[#*\.*\] *[0-9]*%  [0-9]*/400 cases  [0-9.e+]*/s  .* elapsed  .* left' "$tmp/typescript"; then
         pass; else fail "no progress bar with cases, rate and time left on a terminal" \
         "$(tr '\r' '\n' <"$tmp/typescript" | head -n 5)"; fi
 fi
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -11,53 +11,26 @@
 # (a skip) when there is no MPI to run.
 set -u
 
-bin=${1:?usage: cli_sweep_mpi.sh <rotbeam binary> <tests/data dir>}
-if [ ! -x "$bin" ]; then
-    echo "cli_sweep_mpi.sh: '$bin' is not an executable"
-    echo "0 passed, 1 failed"
-    exit 1
-fi
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+harness_start none "$@"
+run_timeout=120 # s, each run (run: of the tool; run_cmd: of the tool under env or mpirun)
 mpiexec=${ROTBEAM_MPIEXEC:-}
 
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/rotbeam-cli-sweep-mpi.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-
-passed=0
-failed=0
-pass() { passed=$((passed + 1)); }
-fail() {
-    failed=$((failed + 1))
-    echo "FAIL: $1"
-    if [ -n "${2:-}" ]; then echo "      $2"; fi
-}
-# run ARGS...: runs ARGS (stdin from /dev/null, at most 120 s); sets rc and err.
-run() {
-    timeout 120 "$@" </dev/null >"$tmp/stdout" 2>"$tmp/stderr"
-    rc=$?
-    err=$(cat "$tmp/stderr")
-}
-expect_rc() {
-    if [ "$rc" -eq "$2" ]; then pass; else fail "$1: exit status $rc, expected $2" "stderr: $err"; fi
-}
 # once NAME TEXT: TEXT is on exactly one line of the last stderr
 once() {
     local n
     n=$(grep -cF -- "$2" "$tmp/stderr")
     if [ "$n" -eq 1 ]; then pass; else fail "$1: '$2' printed $n times" "stderr: $err"; fi
 }
-finish() {
-    echo "$passed passed, $failed failed"
-    [ "$failed" -eq 0 ]
-    exit $?
-}
 
 # ---- a build without MPI refuses to run under a launcher ---------------------------------------
 
 if "$bin" sweep --help | grep -q "This build has no MPI support"; then
-    run env OMPI_COMM_WORLD_SIZE=2 OMPI_COMM_WORLD_RANK=0 "$bin" sweep --vary motion.speed=1 --metrics omega1
+    run_cmd env OMPI_COMM_WORLD_SIZE=2 OMPI_COMM_WORLD_RANK=0 "$bin" sweep --vary motion.speed=1 --metrics omega1
     expect_rc "no-MPI build under a launcher, rank 0" 1
     once "no-MPI build under a launcher, rank 0" "this build of rotbeam has no MPI support"
-    run env PMIX_RANK=1 "$bin" sweep --vary motion.speed=1 --metrics omega1
+    run_cmd env PMIX_RANK=1 "$bin" sweep --vary motion.speed=1 --metrics omega1
     expect_rc "no-MPI build under a launcher, rank 1" 1
     if [ -z "$err" ]; then pass; else fail "no-MPI build, rank 1 is not silent" "stderr: $err"; fi
     if [ "$failed" -ne 0 ]; then finish; fi
@@ -100,27 +73,27 @@ SAMPLE=("${BASE[@]}" --sample 200 --seed 3 --vary 'beam.length=uniform(0.9,1.1)'
 
 for study in GRID SAMPLE; do
     declare -n args=$study
-    run "$bin" sweep "${args[@]}" --threads 1 -o "$tmp/$study.serial1.csv"
+    run sweep "${args[@]}" --threads 1 -o "$tmp/$study.serial1.csv"
     expect_rc "$study serial --threads 1" 0
     rows=$(tail -n +2 "$tmp/$study.serial1.csv" | wc -l | tr -d ' ')
     errors=$(awk -F, 'NR > 1 && $NF != ""' "$tmp/$study.serial1.csv" | wc -l | tr -d ' ')
     if [ "$rows" -ge 200 ] && [ "$errors" -ge 1 ] && [ "$errors" -lt "$rows" ]; then pass; else
         fail "$study: $rows rows, $errors error rows (expected >= 200 rows, some errors)"; fi
-    run "$bin" sweep "${args[@]}" -o "$tmp/$study.serial.csv"
+    run sweep "${args[@]}" -o "$tmp/$study.serial.csv"
     expect_rc "$study serial, default threads" 0
     if cmp -s "$tmp/$study.serial1.csv" "$tmp/$study.serial.csv"; then pass; else
         fail "$study: serial --threads 1 and default threads differ"; fi
-    run "${mpi[@]}" -np 2 "$bin" sweep "${args[@]}" -o "$tmp/$study.np2.csv"
+    run_cmd "${mpi[@]}" -np 2 "$bin" sweep "${args[@]}" -o "$tmp/$study.np2.csv"
     expect_rc "$study -np 2" 0
     once "$study -np 2 summary" "2 MPI ranks x "
     if cmp "$tmp/$study.serial1.csv" "$tmp/$study.np2.csv" >"$tmp/cmp" 2>&1; then pass; else
         fail "$study: -np 2 differs from the serial CSV" "$(cat "$tmp/cmp")"; fi
-    run "${mpi[@]}" -np 2 "$bin" sweep "${args[@]}" --threads 1 -o "$tmp/$study.np2t1.csv"
+    run_cmd "${mpi[@]}" -np 2 "$bin" sweep "${args[@]}" --threads 1 -o "$tmp/$study.np2t1.csv"
     expect_rc "$study -np 2 --threads 1" 0
     once "$study -np 2 --threads 1 summary" "2 MPI ranks x 1 thread,"
     if cmp "$tmp/$study.serial1.csv" "$tmp/$study.np2t1.csv" >"$tmp/cmp" 2>&1; then pass; else
         fail "$study: -np 2 --threads 1 differs from the serial CSV" "$(cat "$tmp/cmp")"; fi
-    run "${mpi[@]}" -np 3 --oversubscribe "$bin" sweep "${args[@]}" --threads 1 -o "$tmp/$study.np3.csv"
+    run_cmd "${mpi[@]}" -np 3 --oversubscribe "$bin" sweep "${args[@]}" --threads 1 -o "$tmp/$study.np3.csv"
     expect_rc "$study -np 3" 0
     if cmp "$tmp/$study.serial1.csv" "$tmp/$study.np3.csv" >"$tmp/cmp" 2>&1; then pass; else
         fail "$study: -np 3 differs from the serial CSV" "$(cat "$tmp/cmp")"; fi
@@ -129,13 +102,13 @@ done
 # the help's MPI example (4 ranks on fewer cores: --oversubscribe), against the serial run
 EXAMPLE=(--set model.type=simplified --set mesh.elements=10 --set initial.tip_deflection=0.01
          --set beam.damping_mass=1 --vary motion.speed=0:0.5:4.5 --metrics tip_max,settling_time)
-run "$bin" sweep "${EXAMPLE[@]}" -o "$tmp/example.serial.csv"
-run "${mpi[@]}" -np 4 --oversubscribe "$bin" sweep "${EXAMPLE[@]}" -o "$tmp/example.np4.csv"
+run sweep "${EXAMPLE[@]}" -o "$tmp/example.serial.csv"
+run_cmd "${mpi[@]}" -np 4 --oversubscribe "$bin" sweep "${EXAMPLE[@]}" -o "$tmp/example.np4.csv"
 expect_rc "help example -np 4" 0
 if cmp -s "$tmp/example.serial.csv" "$tmp/example.np4.csv" && ! grep -q ',inf,' "$tmp/example.np4.csv"; then
     pass; else fail "help example: -np 4 differs from the serial run, or a case did not settle"; fi
 # stdout instead of -o
-run "${mpi[@]}" -np 2 "$bin" sweep "${GRID[@]}"
+run_cmd "${mpi[@]}" -np 2 "$bin" sweep "${GRID[@]}"
 expect_rc "-np 2 to stdout" 0
 if cmp -s "$tmp/stdout" "$tmp/GRID.serial1.csv"; then pass; else fail "-np 2 to stdout differs from the serial CSV"; fi
 
@@ -143,15 +116,13 @@ if cmp -s "$tmp/stdout" "$tmp/GRID.serial1.csv"; then pass; else fail "-np 2 to 
 # Unbound ranks share the node's cores: on 2 ranks at most (cores / 2) threads each by default.
 cores=$(nproc --all 2>/dev/null || getconf _NPROCESSORS_ONLN)
 share=$((cores / 2 > 0 ? cores / 2 : 1))
-run env -u OMP_NUM_THREADS "${mpi[@]}" -np 2 --bind-to none "$bin" sweep --vary motion.speed=1,2 --metrics omega1
+run_cmd env -u OMP_NUM_THREADS "${mpi[@]}" -np 2 --bind-to none "$bin" sweep --vary motion.speed=1,2 --metrics omega1
 expect_rc "-np 2 --bind-to none" 0
 once "-np 2 --bind-to none: threads shared out" "2 MPI ranks x $share thread"
 # mpirun passes rank 0's stderr on to the terminal it runs from: rank 0 draws the bar there
 if command -v script >/dev/null 2>&1; then
-    timeout 120 script -qec "env ASAN_OPTIONS=$mpi_asan $mpiexec -np 2 $bin sweep --set model.type=simplified \
-        --set mesh.elements=30 --vary motion.speed=0:0.01:3.99 --metrics verdict -o $tmp/tty.csv" \
-        "$tmp/typescript" </dev/null >/dev/null 2>&1
-    rc=$?
+    run_tty "env ASAN_OPTIONS=$mpi_asan $mpiexec -np 2 $bin sweep --set model.type=simplified \
+        --set mesh.elements=30 --vary motion.speed=0:0.01:3.99 --metrics verdict -o $tmp/tty.csv"
     expect_rc "-np 2 progress bar run" 0
     if grep -aq 'sweep \[#*\.*\] *[0-9]*%  [0-9]*/400 cases  [0-9.e+]*/s  .* elapsed  .* left' "$tmp/typescript"; then
         pass; else fail "-np 2: no progress bar with cases, rate and time left on the terminal" \
@@ -184,28 +155,28 @@ fi
 
 # ---- mistakes under mpirun ------------------------------------------------------------------------
 
-run "${mpi[@]}" -np 2 "$bin" sweep --vary motion.speed=1 --metrics omega0
+run_cmd "${mpi[@]}" -np 2 "$bin" sweep --vary motion.speed=1 --metrics omega0
 expect_rc "-np 2 bad metric" 2
 once "-np 2 bad metric" "unknown metric 'omega0'"
-run "${mpi[@]}" -np 2 "$bin" sweep --vary motion.speed=1 --metrics omega1 --threads 0
+run_cmd "${mpi[@]}" -np 2 "$bin" sweep --vary motion.speed=1 --metrics omega1 --threads 0
 expect_rc "-np 2 --threads 0" 2
 once "-np 2 --threads 0" "--threads"
-run "${mpi[@]}" -np 2 "$bin" sweep --vary mef.gX=1,2 --metrics omega1
+run_cmd "${mpi[@]}" -np 2 "$bin" sweep --vary mef.gX=1,2 --metrics omega1
 expect_rc "-np 2 unknown --vary key" 1
 once "-np 2 unknown --vary key" "mef.gX"
-run "${mpi[@]}" -np 2 "$bin" sweep "$tmp/missing.ini" --vary motion.speed=1 --metrics omega1
+run_cmd "${mpi[@]}" -np 2 "$bin" sweep "$tmp/missing.ini" --vary motion.speed=1 --metrics omega1
 expect_rc "-np 2 missing model file" 1
 once "-np 2 missing model file" "missing.ini"
-run "${mpi[@]}" -np 2 "$bin" sweep "${GRID[@]}" -o "$tmp/no/such/dir/x.csv"
+run_cmd "${mpi[@]}" -np 2 "$bin" sweep "${GRID[@]}" -o "$tmp/no/such/dir/x.csv"
 expect_rc "-np 2 output not creatable" 1
 once "-np 2 output not creatable" "no/such/dir/x.csv"
 if [ ! -e "$tmp/no" ]; then pass; else fail "-np 2 output not creatable: something was created"; fi
-run "${mpi[@]}" -np 2 "$bin" sweep --help
+run_cmd "${mpi[@]}" -np 2 "$bin" sweep --help
 expect_rc "-np 2 --help" 0
 n=$(grep -c "^Usage: rotbeam sweep" "$tmp/stdout")
 if [ "$n" -eq 1 ]; then pass; else fail "-np 2 --help: printed $n times"; fi
 # the output file appears complete, written by rank 0 only: no temporary files left
-run "${mpi[@]}" -np 2 "$bin" sweep "${GRID[@]}" --threads 1 -o "$tmp/final.csv"
+run_cmd "${mpi[@]}" -np 2 "$bin" sweep "${GRID[@]}" --threads 1 -o "$tmp/final.csv"
 expect_rc "-np 2 -o final.csv" 0
 if [ "$(find "$tmp" -name 'final.csv*' | wc -l | tr -d ' ')" = 1 ] && cmp -s "$tmp/final.csv" "$tmp/GRID.serial1.csv"; then
     pass; else fail "-np 2: final.csv missing, different, or a temporary file left: $(ls "$tmp")"; fi

@@ -8,43 +8,12 @@
 # Usage: bash tests/cli_tune.sh <path-to-rotbeam> <tests/data dir>
 set -u
 
-bin=${1:?usage: cli_tune.sh <rotbeam binary> <tests/data dir>}
-data=${2:-}
-if [ ! -x "$bin" ] || { [ -n "$data" ] && [ ! -d "$data" ]; }; then
-    echo "cli_tune.sh: '$bin' is not an executable or '$data' is not a directory"
-    echo "0 passed, 1 failed"
-    exit 1
-fi
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+harness_start optional "$@"
+run_timeout=300 # s, each run of the tool
 
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/rotbeam-cli-tune.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
-
-run() {
-    timeout 300 "$bin" "$@" </dev/null >"$tmp/stdout" 2>"$tmp/stderr"
-    rc=$?
-    out=$(cat "$tmp/stdout")
-    err=$(cat "$tmp/stderr")
-}
-pass() { passed=$((passed + 1)); }
-fail() {
-    failed=$((failed + 1))
-    echo "FAIL: $1"
-    if [ -n "${2:-}" ]; then echo "      $2"; fi
-}
-expect_rc() { if [ "$rc" -eq "$2" ]; then pass; else fail "$1: exit status $rc, expected $2" "stderr: $err"; fi; }
-expect_eq() { if [ "$2" = "$3" ]; then pass; else fail "$1: got '$2', expected '$3'"; fi; }
-expect_in() { if grep -qF -- "$3" <<<"$2"; then pass; else fail "$1: lacks '$3'" "$(head -c 600 <<<"$2")"; fi; }
-usage_error() {
-    local name=$1 text=$2
-    shift 2
-    run "$@"
-    expect_rc "$name" 2
-    expect_in "$name: stderr" "$err" "$text"
-    expect_eq "$name: stdout" "$out" ""
-}
-# value_of TEXT NAME: the number after "NAME = " on the line "  tuned ..." of tune's output
+# tuned_value TEXT NAME: the number after "NAME = " on the line "  tuned ..." of tune's output
 tuned_value() { grep -E '^  tuned ' <<<"$1" | grep -oE "$2 = [^ ]+" | head -n 1 | awk '{ print $3 }'; }
 
 # A small, quick problem: 6 elements, PPF on as in the paper, MEF gains of Fig. 6.
@@ -151,5 +120,4 @@ if awk -v p="$p" -v z="$z" -v J="$J" -v g="$g" -v zeta="$zeta" 'BEGIN {
     fail "rate feedback: tuned g2 = '$g', zeta = '$zeta'; two-mode formula from p = '$p', z = '$z', J = '$J'"
 fi
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

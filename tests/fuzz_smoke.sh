@@ -6,6 +6,8 @@
 # Environment: ROTBEAM_FUZZ_BUILD_DIR (default build-fuzz/), ROTBEAM_FUZZ_SECONDS.
 set -uo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh" # pass, fail, finish (not harness_start: no rotbeam binary here)
 seconds=${1:-${ROTBEAM_FUZZ_SECONDS:-30}}
 build=${ROTBEAM_FUZZ_BUILD_DIR:-$here/build-fuzz}
 
@@ -26,15 +28,12 @@ fi
 rm -rf "$probe"
 
 if ! ROTBEAM_FUZZ_BUILD_DIR="$build" ROTBEAM_FUZZ_CC="$cc" bash "$here/fuzz/build.sh" >/dev/null; then
-  echo "fuzz_smoke: FAIL: the fuzzers do not build (fuzz/build.sh)"
-  echo "0 passed, 1 failed"
-  exit 1
+  fail "fuzz_smoke: the fuzzers do not build (fuzz/build.sh)"
+  finish # "0 passed, 1 failed", exit 1
 fi
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/rotbeam-fuzz-smoke.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
 for target in model set; do
   bin=$build/fuzz/fuzz_$target
   mkdir -p "$work/$target/corpus" "$work/$target/artifacts"
@@ -54,9 +53,9 @@ for target in model set; do
   if [ "$rc" -eq 0 ] && [ "$artifacts" -eq 0 ] &&
      ! grep -qE 'ERROR: (AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer|libFuzzer)|runtime error:|SUMMARY: ' "$log"; then
     echo "fuzz_$target: PASS ${execs:-?} executions (${rate:-?} exec/s) in ${seconds} s, cov: ${cov:-?} ft: ${ft:-?}"
-    passed=$((passed + 1))
+    pass
   else
-    echo "fuzz_$target: FAIL (exit $rc) after ${execs:-?} executions, cov: ${cov:-?} ft: ${ft:-?}"
+    fail "fuzz_$target: exit $rc after ${execs:-?} executions, cov: ${cov:-?} ft: ${ft:-?}"
     grep -E 'ERROR:|runtime error:|SUMMARY:|fuzz invariant|Test unit written' "$log" | head -20 | sed 's/^/  /'
     for a in "$work/$target/artifacts/"*; do
       [ -e "$a" ] || continue
@@ -64,8 +63,6 @@ for target in model set; do
       cp "$a" "$build/artifacts/fuzz_${target}-$(basename "$a")"
       echo "  reproducer kept: $build/artifacts/fuzz_${target}-$(basename "$a")  (run: $bin FILE)"
     done
-    failed=$((failed + 1))
   fi
 done
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -9,30 +9,21 @@
 # Without valgrind installed it prints a note and "0 passed, 0 failed" and exits 0.
 set -u
 
-bin=${1:?usage: valgrind_cli.sh <rotbeam binary> <tests/data dir>}
-data=${2:?usage: valgrind_cli.sh <rotbeam binary> <tests/data dir>}
-if [ ! -x "$bin" ] || [ ! -d "$data" ]; then
-    echo "valgrind_cli.sh: '$bin' is not an executable or '$data' is not a directory"
-    echo "0 passed, 1 failed"
-    exit 1
-fi
+# shellcheck source-path=SCRIPTDIR source=lib.sh
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+harness_start required "$@"
 root=$(cd "$data/../.." && pwd)
 examples=$root/examples
 supp=$root/cli/valgrind-plplot.supp
 if ! command -v valgrind >/dev/null 2>&1; then
     echo "valgrind_cli.sh: valgrind is not installed; skipped (scripts/setup.sh installs it)"
-    echo "0 passed, 0 failed"
-    exit 0
+    finish # "0 passed, 0 failed", exit 0
 fi
 
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/rotbeam-valgrind.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
 # One BLAS thread (as in scripts/test.sh): valgrind serialises threads anyway.
 export OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1}
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-2}
 
-passed=0
-failed=0
 n=0
 
 # vg NAME EXPECTED_RC ARGS...: runs the tool under memcheck (at most 600 s); passes when the
@@ -49,15 +40,13 @@ vg() {
         "$bin" "$@" </dev/null >"$tmp/stdout" 2>"$tmp/stderr"
     rc=$?
     if [ "$rc" -eq 99 ]; then
-        failed=$((failed + 1))
-        echo "FAIL: $name: memcheck errors (rotbeam $*)"
+        fail "$name: memcheck errors (rotbeam $*)"
         sed 's/^/      /' "$log"
     elif [ "$rc" -ne "$want" ]; then
-        failed=$((failed + 1))
-        echo "FAIL: $name: exit status $rc, expected $want (rotbeam $*)"
+        fail "$name: exit status $rc, expected $want (rotbeam $*)"
         sed 's/^/      /' "$tmp/stderr" "$log" | tail -n 40
     else
-        passed=$((passed + 1))
+        pass
     fi
 }
 
@@ -73,5 +62,4 @@ vg "stability, PPF + MEF" 0 stability "$examples/paper_case2_4.5.ini"
 vg "modes, Campbell plot" 0 modes --speeds 0:1:4 --count 3 --set mesh.elements=6 \
     --plot "$tmp/campbell.png" -o "$tmp/campbell.csv"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish
