@@ -25,6 +25,7 @@
 #include "dynamics/dynamics.h"
 #include "fe/assembly.h"
 #include "rotbeam.h"
+#include "sim_trace.h"
 
 static rb_sim_options ppf_options(double g, double speed)
 {
@@ -288,32 +289,6 @@ static void test_root_torque_identity(void **state)
     rb_bordered_destroy(M);
     rb_dyn_destroy(d);
     rb_fe_destroy(fe);
-}
-
-typedef struct trace {
-    int n, cap;
-    rb_sample *s;
-} trace;
-
-static int record(void *user, const rb_sample *s)
-{
-    trace *tr = user;
-    if (tr->n == tr->cap) {
-        tr->cap = tr->cap ? 2 * tr->cap : 1024;
-        tr->s = realloc(tr->s, (size_t)tr->cap * sizeof *tr->s);
-        assert_non_null(tr->s);
-    }
-    tr->s[tr->n++] = *s;
-    return 0;
-}
-
-static void run_ok(const rb_params *p, const rb_sim_options *o, trace *tr)
-{
-    rb_sim *s = NULL;
-    rb_error err;
-    if (rb_sim_create(p, o, &s, &err) != RB_OK) fail_msg("%s", err.message);
-    if (rb_sim_run(s, record, tr, NULL, NULL, &err) != RB_OK) fail_msg("%s", err.message);
-    rb_sim_destroy(s);
 }
 
 static void test_digital_converges_to_ideal(void **state)

@@ -27,41 +27,9 @@
 #include "fe/assembly.h"
 #include "linalg/bordered.h"
 #include "rotbeam.h"
+#include "sim_trace.h"
 
 /* ---- helpers --------------------------------------------------------------------------- */
-
-typedef struct trace {
-    int n, cap;
-    rb_sample *s;
-} trace;
-
-static int record(void *user, const rb_sample *s)
-{
-    trace *tr = user;
-    if (tr->n == tr->cap) {
-        tr->cap = tr->cap ? 2 * tr->cap : 1024;
-        tr->s = realloc(tr->s, (size_t)tr->cap * sizeof *tr->s);
-        assert_non_null(tr->s);
-    }
-    tr->s[tr->n++] = *s;
-    return 0;
-}
-
-static rb_status run(const rb_params *p, const rb_sim_options *o, trace *tr, rb_error *err)
-{
-    rb_sim *s = NULL;
-    rb_status st = rb_sim_create(p, o, &s, err);
-    if (st != RB_OK) return st;
-    st = rb_sim_run(s, record, tr, NULL, NULL, err);
-    rb_sim_destroy(s);
-    return st;
-}
-
-static void run_ok(const rb_params *p, const rb_sim_options *o, trace *tr)
-{
-    rb_error err;
-    if (run(p, o, tr, &err) != RB_OK) fail_msg("simulation failed: %s", err.message);
-}
 
 static rb_params kane_beam(int n)
 {
