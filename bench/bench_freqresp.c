@@ -75,7 +75,9 @@ int main(int argc, char **argv)
         rb_freqresp *f = NULL;
         double *re = malloc(sizeof *re * NF * 8), *im = malloc(sizeof *im * NF * 8);
         double t0 = now();
-        if (rb_freqresp_create(&p, &o, RB_LOOP_OPEN, &f, &err) != RB_OK ||
+        rb_analysis_options ao;
+        rb_sim_options_analysis(&o, &ao);
+        if (rb_freqresp_create(&p, &ao, RB_LOOP_OPEN, &f, &err) != RB_OK ||
             rb_freqresp_eval(f, NF, w, re, im, NULL, NULL, NULL, &err) != RB_OK) {
             fprintf(stderr, "freqresp: %s\n", err.message);
             return 1;

@@ -332,7 +332,7 @@ static int compute_and_write(freqresp_args *a)
         cli_fail("out of memory (%d frequencies)", a->nw);
         goto done;
     }
-    if ((st = rb_freqresp_create(&m.params, &m.options, a->loop, &f, &err)) != RB_OK ||
+    if ((st = rb_freqresp_create(&m.params, &m.analysis, a->loop, &f, &err)) != RB_OK ||
         (st = rb_freqresp_eval(f, a->nw, a->w, NULL, NULL, mag, ph, &undetermined, &err)) != RB_OK) {
         cli_fail_lib(st, &err);
         goto done;

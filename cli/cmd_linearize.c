@@ -357,7 +357,7 @@ static int linearize(const linearize_args *a)
     st = model_args_load(&m, a->cmd.model_path, a->cmd.sets.item, a->cmd.sets.n, &err);
     if (st != RB_OK)
         return cli_fail_lib(st, &err);
-    if ((st = rb_plant_create(&m.params, &m.options, &pl, &err)) != RB_OK)
+    if ((st = rb_plant_create(&m.params, &m.analysis, &pl, &err)) != RB_OK)
         rc = cli_fail_lib(st, &err);
     else
         rc = table_is_mat(a->dir) ? write_mat(a->dir, pl) : write_files(a, &m, pl);

@@ -1,6 +1,6 @@
 /*
  * rotbeam locus: closed-loop eigenvalues of the lowest modes against one model key
- * (rb_locus_compute), with the stability boundary located by bisection; table (CSV or .mat)
+ * (rb_locus_create), with the stability boundary located by bisection; table (CSV or .mat)
  * and a root-locus plot.
  */
 #include <math.h>
@@ -99,7 +99,7 @@ static int validate(locus_args *a)
 }
 
 /* rb_locus_setup_fn: the model with "KEY=value" applied after the --set list */
-static rb_status setup(void *user, double value, rb_params *p, rb_sim_options *o, rb_error *err)
+static rb_status setup(void *user, double value, rb_params *p, rb_analysis_options *o, rb_error *err)
 {
     const locus_args *a = user;
     const char **sets = malloc((size_t)(a->cmd.sets.n + 1) * sizeof *sets);
@@ -117,9 +117,7 @@ static rb_status setup(void *user, double value, rb_params *p, rb_sim_options *o
     free(sets);
     if (st != RB_OK) return st;
     *p = m.params;
-    *o = m.options;
-    o->torque_t = o->torque_v = NULL; /* the table belongs to m; a linearisation does not use it */
-    o->torque_n = 0;
+    *o = m.analysis;
     model_args_release(&m);
     return RB_OK;
 }
@@ -168,7 +166,7 @@ static void print_crossing(FILE *msg, const locus_args *a, const rb_locus *l, in
     rb_locus_crossing(l, i, &x, &above);
     rb_locus_crossing_mode(l, i, &branch, &re, &im);
     rb_params p;
-    rb_sim_options o;
+    rb_analysis_options o;
     rb_error err = {RB_OK, ""};
     if (setup((void *)a, x, &p, &o, &err) == RB_OK && o.control.sample_time > 0 &&
         (o.control.ppf_enabled || o.control.mef_enabled))
@@ -199,7 +197,7 @@ static int compute(locus_args *a)
     if (outputs_refuse_model_inputs("locus", "-o", to_stdout ? NULL : a->output, a->cmd.model_path, NULL) ||
         outputs_refuse_model_inputs("locus", "--plot", a->plot, a->cmd.model_path, NULL))
         return CLI_EXIT_USAGE;
-    rb_status st = rb_locus_compute(setup, a, a->values, a->n, a->modes, &l, &err);
+    rb_status st = rb_locus_create(setup, a, a->values, a->n, a->modes, &l, &err);
     if (st != RB_OK) return cli_fail_lib(st, &err);
     if (a->output && !to_stdout && !(file = atomic_file_open(a->output, why, sizeof why))) {
         cli_fail("%s", why);

@@ -153,7 +153,7 @@ static int write_mat_file(const char *path, const rb_plant *pl)
 }
 
 /* the error table on stdout: per path max |G_r - G| / max |G| over the band */
-static int print_errors(const reduce_args *a, const rb_params *p, const rb_sim_options *o, const rb_plant *pl,
+static int print_errors(const reduce_args *a, const rb_params *p, const rb_analysis_options *o, const rb_plant *pl,
                         rb_error *err)
 {
     double w[NBAND], *fre = malloc(sizeof *fre * NBAND * 8), *fim = malloc(sizeof *fim * NBAND * 8);
@@ -226,9 +226,9 @@ static int reduce(const reduce_args *a)
         model_args_release(&m);
         return CLI_EXIT_USAGE;
     }
-    if ((st = rb_plant_reduce(&m.params, &m.options, a->modes, a->static_correction, &pl, &err)) != RB_OK)
+    if ((st = rb_plant_reduce(&m.params, &m.analysis, a->modes, a->static_correction, &pl, &err)) != RB_OK)
         rc = cli_fail_lib(st, &err);
-    else if ((rc = print_errors(a, &m.params, &m.options, pl, &err)) == 0)
+    else if ((rc = print_errors(a, &m.params, &m.analysis, pl, &err)) == 0)
         rc = table_is_mat(a->output) ? write_mat_file(a->output, pl) : write_dir(a->output, pl);
     if (rc == CLI_EXIT_OK) rc = cli_flush_stdout();
     rb_plant_destroy(pl);

@@ -343,7 +343,9 @@ static void warn_if_unstable(const rb_params *p, const rb_sim_options *o, int qu
         }
         return;
     }
-    if ((st = rb_stability_create(p, o, &s, &err)) != RB_OK) {
+    rb_analysis_options an;
+    rb_sim_options_analysis(o, &an);
+    if ((st = rb_stability_create(p, &an, &s, &err)) != RB_OK) {
         fflush(stdout);
         fprintf(stderr,
                 "rotbeam simulate: warning: the stability of the linearised closed loop could "

@@ -163,12 +163,13 @@ static int compute(const model_args *m, int modes, stability_result *r)
     rb_status st;
 
     memset(r, 0, sizeof *r);
-    if ((st = rb_stability_create(&m->params, o, &r->s, &err)) != RB_OK)
+    const rb_analysis_options *ao = &m->analysis;
+    if ((st = rb_stability_create(&m->params, ao, &r->s, &err)) != RB_OK)
         return cli_fail_lib(st, &err);
     r->n = rb_stability_count(r->s);
     r->least = rb_stability_least_damped(r->s);
     r->modes = modes;
-    if ((st = rb_stability_mode_cutoff(&m->params, o, modes, &r->cutoff, &err)) != RB_OK)
+    if ((st = rb_stability_mode_cutoff(&m->params, ao, modes, &r->cutoff, &err)) != RB_OK)
         return cli_fail_lib(st, &err);
     r->lowest = rb_stability_least_damped_below(r->s, r->cutoff);
     r->verdict = rb_stability_verdict(r->s);
@@ -185,11 +186,11 @@ static int compute(const model_args *m, int modes, stability_result *r)
         if (!(o->control.mef_g3 > 0)) {
             r->g3_status = 2;
         } else {
-            st = rb_stability_largest_g3(&m->params, o, o->control.mef_g3, &r->g3_limit, &err);
-            if (st == RB_ERR_RANGE)
-                r->g3_status = 1; /* unstable already with g3 = 0 (g3_max is valid here) */
-            else if (st != RB_OK)
+            st = rb_stability_largest_g3(&m->params, ao, o->control.mef_g3, &r->g3_limit, &err);
+            if (st != RB_OK)
                 return cli_fail_lib(st, &err);
+            if (isnan(r->g3_limit))
+                r->g3_status = 1; /* unstable already with g3 = 0 */
         }
     }
     return 0;

@@ -806,7 +806,7 @@ static void compute_case(const sweep_args *a, long c, case_result *r)
     }
     if (a->need_stability) {
         rb_stability *s = NULL;
-        if ((st = rb_stability_create(&m.params, &m.options, &s, &err)) != RB_OK) {
+        if ((st = rb_stability_create(&m.params, &m.analysis, &s, &err)) != RB_OK) {
             set_error(r, st, &err);
             goto done;
         }
@@ -817,7 +817,7 @@ static void compute_case(const sweep_args *a, long c, case_result *r)
         if (least >= 0 && rb_stability_get(s, least, &e) == RB_OK)
             r->least_damping = e.damping_ratio + 0.0;
         double cutoff = 0.0; /* the K lowest modes: below the open loop's cut-off */
-        if ((st = rb_stability_mode_cutoff(&m.params, &m.options, a->modes, &cutoff, &err)) != RB_OK) {
+        if ((st = rb_stability_mode_cutoff(&m.params, &m.analysis, a->modes, &cutoff, &err)) != RB_OK) {
             rb_stability_destroy(s);
             set_error(r, st, &err);
             goto done;

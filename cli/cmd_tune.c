@@ -354,7 +354,7 @@ static int tune(tune_args *a)
     if (a->output && !(file = outputs_open(&outs, "-o", a->output, NULL, &rc)))
         goto done;
     rc = CLI_EXIT_FAILURE;
-    if ((st = rb_tune_create(&m.params, &m.options, &t, &err)) != RB_OK)
+    if ((st = rb_tune_create(&m.params, &m.analysis, &t, &err)) != RB_OK)
         goto lib_fail;
     for (int k = 0; k < a->ngains; k++) {
         if ((st = rb_tune_add_gain(t, a->gain[k], &err)) != RB_OK)

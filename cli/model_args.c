@@ -23,6 +23,7 @@ rb_status model_args_load(model_args *m, const char *path, const char *const *se
         goto fail;
     if ((st = rb_model_sim_options(m->model, &m->options, err)) != RB_OK)
         goto fail;
+    rb_sim_options_analysis(&m->options, &m->analysis);
     const char *table = rb_model_properties_path(m->model);
     if (table && !realpath(table, m->properties_path)) /* read a moment ago: it exists */
         snprintf(m->properties_path, sizeof m->properties_path, "%s", table);

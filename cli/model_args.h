@@ -22,6 +22,7 @@ typedef struct model_args {
     rb_model *model;        /**< owns the torque table the options point into */
     rb_params params;       /**< rb_model_params */
     rb_sim_options options; /**< rb_model_sim_options */
+    rb_analysis_options analysis; /**< rb_sim_options_analysis of options: what the analyses take */
     char properties_path[4096]; /**< absolute path of the beam.properties table ("" without one) */
 } model_args;
 

@@ -10,7 +10,7 @@
 #include "plot_locus.h"
 #include "table_out.h"
 
-static rb_status at_speed(void *user, double value, rb_params *p, rb_sim_options *o, rb_error *err)
+static rb_status at_speed(void *user, double value, rb_params *p, rb_analysis_options *o, rb_error *err)
 {
     const cmdline *cmd = user;
     const char **sets = malloc((size_t)(cmd->sets.n + 1) * sizeof *sets);
@@ -28,9 +28,7 @@ static rb_status at_speed(void *user, double value, rb_params *p, rb_sim_options
     free(sets);
     if (st != RB_OK) return st;
     *p = m.params;
-    *o = m.options;
-    o->torque_t = o->torque_v = NULL; /* the table belongs to m; a linearisation does not use it */
-    o->torque_n = 0;
+    *o = m.analysis;
     model_args_release(&m);
     return RB_OK;
 }
@@ -77,7 +75,7 @@ int modes_damping_run(const cmdline *cmd, const double *speeds, int n, int count
                                    speeds[j - 1]);
     if (n < 2) return cli_usage_error("modes", "--damping needs at least 2 speeds");
     if (count > 64) return cli_usage_error("modes", "--damping follows at most 64 modes (--count %d)", count);
-    rb_status st = rb_locus_compute(at_speed, (void *)cmd, speeds, n, count, &l, &err);
+    rb_status st = rb_locus_create(at_speed, (void *)cmd, speeds, n, count, &l, &err);
     if (st != RB_OK) return cli_fail_lib(st, &err);
     if (output && strcmp(output, "-") != 0 && !(file = atomic_file_open(output, why, sizeof why))) {
         cli_fail("%s", why);

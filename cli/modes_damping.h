@@ -1,7 +1,7 @@
 /*
  * modes_damping.h — `rotbeam modes --damping`: the closed-loop damping ratios of the lowest modes
  * (plant + the model's PPF/MEF, as 'rotbeam stability') against the hub speed, a Campbell-like
- * table and plot (rb_locus_compute over motion.speed).
+ * table and plot (rb_locus_create over motion.speed).
  */
 #ifndef ROTBEAM_CLI_MODES_DAMPING_H
 #define ROTBEAM_CLI_MODES_DAMPING_H

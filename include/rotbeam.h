@@ -573,6 +573,42 @@ rb_status rb_model_sim_options(const rb_model *m, rb_sim_options *out, rb_error 
 /* Linearisation and closed-loop stability                                                    */
 /* ------------------------------------------------------------------------------------------ */
 
+/**
+ * What a linear analysis (stability, plant, reduce, freqresp, locus, tune) needs besides the
+ * physical system of rb_params: the model type, the operating point (steady spin at `speed`,
+ * hub prescribed or free) and the controllers. None of a run's settings (profile, pluck,
+ * tolerances, duration, output step) enter an analysis.
+ *
+ * Digital controller (control.sample_time = T > 0): the delay D = m T + delta, 0 <= delta < T,
+ * with delta rounded to 0 (and m up by one where delta is near T) when it is within
+ * RB_DELAY_ROUND_TOL T of a whole number of periods; the analyses and the simulation apply the
+ * same rule, so an actuation at such a delay happens at a sampling instant, just after the
+ * measurement there. The rule depends on T alone, not on any run setting.
+ */
+typedef struct rb_analysis_options {
+    rb_dyn_model model;         /**< of the linearised equations */
+    double speed;               /**< [rad/s] steady hub speed of the operating point, finite */
+    rb_hub_bc hub;              /**< RB_HUB_CLAMPED: the hub turns at speed (prescribed);
+                                     RB_HUB_FREE: the hub angle is a DOF (a torque-driven hub).
+                                     With MEF on the hub is free in either case */
+    rb_control_options control; /**< the controllers of the loop */
+} rb_analysis_options;
+
+/** A delay within this many sample periods of a whole number of periods counts as that number. */
+#define RB_DELAY_ROUND_TOL 1e-6
+
+/** full model, 1 rad/s, hub prescribed, no control (rb_control_options_default, Table 1 length):
+    the operating point of rb_sim_options_default. */
+void rb_analysis_options_default(rb_analysis_options *a);
+/** Checks ranges and consistency (messages name the model-file keys). */
+rb_status rb_analysis_options_check(const rb_analysis_options *a, rb_error *err);
+/** The operating point of a run: its model, its (final) speed, a hub free with
+    motion.profile = torque and prescribed otherwise, its controllers. */
+void rb_sim_options_analysis(const rb_sim_options *o, rb_analysis_options *a);
+/** The analysis options held by a model: rb_model_sim_options (with its checks of every key),
+    then rb_sim_options_analysis. */
+rb_status rb_model_analysis_options(const rb_model *m, rb_analysis_options *out, rb_error *err);
+
 typedef enum rb_verdict {
     RB_STABLE = 0,   /**< every eigenvalue strictly in the left half plane */
     RB_MARGINAL = 1, /**< eigenvalues on the imaginary axis (within tolerance), none to the right */
@@ -592,8 +628,8 @@ typedef struct rb_eigenvalue {
 typedef struct rb_stability rb_stability;
 
 /**
- * Linearises plant + controllers about the steady spin at o->speed (the final speed of a
- * spin-up) and computes the closed-loop eigenvalues. Ideal controllers: the eigenvalues lambda
+ * Linearises plant + controllers about the steady spin at a->speed (rb_sim_options_analysis:
+ * the final speed of a spin-up) and computes the closed-loop eigenvalues. Ideal controllers: the eigenvalues lambda
  * of the continuous loop. A digital controller (control.sample_time = T > 0): the eigenvalues z
  * of the sampled-data loop's one-period map (zero-order hold, PPF filter discretised as in the
  * simulation, delay), reported as lambda = ln(z) / T (frequencies folded into [0, pi/T]; z = 0
@@ -602,7 +638,7 @@ typedef struct rb_stability rb_stability;
  * Returns RB_ERR_SINGULAR when the closed-loop mass matrix of an ideal MEF loop is singular
  * (g3 exactly on the effective-inertia bound).
  */
-rb_status rb_stability_create(const rb_params *p, const rb_sim_options *o, rb_stability **out,
+rb_status rb_stability_create(const rb_params *p, const rb_analysis_options *a, rb_stability **out,
                                rb_error *err);
 void rb_stability_destroy(rb_stability *s);
 /** Number of eigenvalues with im >= 0, sorted by frequency. */
@@ -621,14 +657,14 @@ int rb_stability_least_damped_lowest(const rb_stability *s, int k);
 /** Largest K that rb_stability_mode_cutoff resolves (larger K are taken as this). */
 #define RB_STABILITY_CUTOFF_MAX 1000
 /**
- * The cut-off frequency [rad/s] below which the closed-loop eigenvalues of (p, o) are "the K
+ * The cut-off frequency [rad/s] below which the closed-loop eigenvalues of (p, a) are "the K
  * lowest modes": the geometric middle of the gap between the K-th and (K+1)-th open-loop modes
  * (the rigid hub when MEF frees it, at 0; the PPF filter at omega_f; the undamped beam modes,
  * free hub with MEF, else clamped, of o's model at o's speed); half the (K+1)-th when the K-th
  * is the rigid hub; +inf when there are only K. Fixed by the open loop, it does not switch where
  * two real roots merge into a pair (a count of eigenvalues does). RB_ERR_RANGE for k < 1.
  */
-rb_status rb_stability_mode_cutoff(const rb_params *p, const rb_sim_options *o, int k, double *cutoff,
+rb_status rb_stability_mode_cutoff(const rb_params *p, const rb_analysis_options *a, int k, double *cutoff,
                                    rb_error *err);
 /** Index of the least damped non-rigid eigenvalue with frequency below cutoff (-1 if none or
     cutoff <= 0): with rb_stability_mode_cutoff, the damping of the K lowest modes that
@@ -644,24 +680,24 @@ double rb_stability_effective_inertia(const rb_stability *s);
 double rb_stability_sample_time(const rb_stability *s);
 
 /**
- * The largest MEF gain g3 in [0, g3_max] for which the closed loop of o (all other gains as
+ * The largest MEF gain g3 in [0, g3_max] for which the closed loop of a (all other gains as
  * given; ideal, or the sampled-data loop of a digital controller) is not unstable, by bisection
- * on the eigenvalue verdict of rb_stability_create to a relative 1e-6. Returns
- * RB_ERR_RANGE when already g3 = 0 is unstable.
+ * on the eigenvalue verdict of rb_stability_create to a relative 1e-6. When the loop is unstable
+ * already at g3 = 0 there is none: *g3 = NaN and RB_OK (a finding, not an error).
  */
-rb_status rb_stability_largest_g3(const rb_params *p, const rb_sim_options *o, double g3_max, double *g3,
+rb_status rb_stability_largest_g3(const rb_params *p, const rb_analysis_options *a, double g3_max, double *g3,
                                   rb_error *err);
 
 /** Linear plant x' = A x + B u, y = C x + D u (open loop, hub free, no controllers). */
 typedef struct rb_plant rb_plant;
 
 /**
- * Linearises the plant about the steady spin at o->speed with the hub free; inputs
- * u = (hub torque [N m], piezo moment [N m] at the patch end of o->control.ppf_patch_length),
+ * Linearises the plant about the steady spin at a->speed with the hub free; inputs
+ * u = (hub torque [N m], piezo moment [N m] at the patch end of a->control.ppf_patch_length),
  * outputs y = (tip deflection [m], piezo sensor theta(l_p) [rad], root torque S0 R - M0 [N m]).
  * States are the generalized coordinates q and their rates.
  */
-rb_status rb_plant_create(const rb_params *p, const rb_sim_options *o, rb_plant **out, rb_error *err);
+rb_status rb_plant_create(const rb_params *p, const rb_analysis_options *a, rb_plant **out, rb_error *err);
 void rb_plant_destroy(rb_plant *pl);
 /** Dimensions: states, inputs (2), outputs (3). */
 void rb_plant_size(const rb_plant *pl, int *nx, int *nu, int *ny);
@@ -675,12 +711,12 @@ const char *rb_plant_output_name(int i);
 /**
  * A modal reduced model of the open-loop plant of rb_plant_create (same inputs and outputs):
  * the rigid-body rotation of the free hub and the `modes` lowest flexible modes of the undamped
- * plant at o->speed (1 .. N - 1), states x = [eta; eta'] (names "eta_rigid", "eta_k", ...), the
+ * plant at a->speed (1 .. N - 1), states x = [eta; eta'] (names "eta_rigid", "eta_k", ...), the
  * velocity terms (damping, Coriolis) projected on the modes. static_correction != 0 adds the
  * truncated modes' quasi-static response to D (exact DC response of the beam outputs).
  * RB_ERR_UNSUPPORTED when the plant has a non-positive flexible stiffness (unstable speed).
  */
-rb_status rb_plant_reduce(const rb_params *p, const rb_sim_options *o, int modes, int static_correction,
+rb_status rb_plant_reduce(const rb_params *p, const rb_analysis_options *a, int modes, int static_correction,
                           rb_plant **out, rb_error *err);
 /**
  * C (j w I - A)^-1 B + D of a plant (dense complex LU per frequency: for small models such as
@@ -693,9 +729,10 @@ rb_status rb_plant_freqresp(const rb_plant *pl, int n, const double *omega, doub
 /* Root loci against one parameter                                                            */
 /* ------------------------------------------------------------------------------------------ */
 
-/** Fills p and o for the parameter value (e.g. by rb_model_set_key on a model and
-    rb_model_params / rb_model_sim_options); returns RB_OK or an error with err set. */
-typedef rb_status (*rb_locus_setup_fn)(void *user, double value, rb_params *p, rb_sim_options *o, rb_error *err);
+/** Fills p and a for the parameter value (e.g. by rb_model_set_key on a model and
+    rb_model_params / rb_model_analysis_options); returns RB_OK or an error with err set. */
+typedef rb_status (*rb_locus_setup_fn)(void *user, double value, rb_params *p, rb_analysis_options *a,
+                                        rb_error *err);
 
 typedef struct rb_locus rb_locus;
 
@@ -710,7 +747,7 @@ typedef struct rb_locus rb_locus;
  * bisection on the value to a relative 1e-7. RB_ERR_INVALID when the eigenvalues and verdicts
  * are the same at every value (the parameter does not change the loop).
  */
-rb_status rb_locus_compute(rb_locus_setup_fn setup, void *user, const double *values, int n, int modes,
+rb_status rb_locus_create(rb_locus_setup_fn setup, void *user, const double *values, int n, int modes,
                            rb_locus **out, rb_error *err);
 void rb_locus_destroy(rb_locus *l);
 int rb_locus_point_count(const rb_locus *l);
@@ -736,7 +773,7 @@ double rb_locus_mac(const rb_locus *l, int point, int mode);
 /* ------------------------------------------------------------------------------------------ */
 
 /*
- * The frequency response G(j w) of the plant linearised about the steady spin at o->speed, open
+ * The frequency response G(j w) of the plant linearised about the steady spin at a->speed, open
  * loop (no controllers, as rb_plant_create) or closed by the configured ideal PPF/MEF
  * controllers. The hub is free in both. With a digital controller (control.sample_time = T > 0)
  * the closed loop is the discrete one: G(e^{j omega T}) from inputs held from one sampling instant
@@ -747,7 +784,7 @@ double rb_locus_mac(const rb_locus *l, int point, int mode);
  * [rad]. Evaluated on the band structure: one complex band LU with a Schur complement for the hub
  * per frequency, O(n) in the number of elements (no dense matrix).
  *
- * Python (ctypes): create with rb_params/rb_sim_options from rb_model_params/rb_model_sim_options,
+ * Python (ctypes): create with rb_params/rb_analysis_options from rb_model_params/rb_model_analysis_options,
  * then rb_freqresp_eval with float64 arrays of n (frequencies) and n * 4 * 2 (results).
  */
 typedef enum rb_loop {
@@ -759,8 +796,8 @@ const char *rb_loop_name(rb_loop l);
 
 typedef struct rb_freqresp rb_freqresp;
 
-/** Linearises p, o (hub free, steady spin at o->speed) for loop; assembles the band matrices once. */
-rb_status rb_freqresp_create(const rb_params *p, const rb_sim_options *o, rb_loop loop, rb_freqresp **out,
+/** Linearises p, a (hub free, steady spin at a->speed) for loop; assembles the band matrices once. */
+rb_status rb_freqresp_create(const rb_params *p, const rb_analysis_options *a, rb_loop loop, rb_freqresp **out,
                              rb_error *err);
 void rb_freqresp_destroy(rb_freqresp *f);
 rb_loop rb_freqresp_loop(const rb_freqresp *f);
@@ -861,12 +898,12 @@ const char *rb_tune_algorithm_name(rb_tune_algorithm a);
 typedef struct rb_tune rb_tune;
 
 /**
- * A tuning problem on the system p with the options o (copied; o->speed is replaced by each
+ * A tuning problem on the system p with the options a (copied; a->speed is replaced by each
  * speed of the list; the gains not tuned keep their values). No gains and no speeds yet;
  * objective damping with K = 3, COBYLA, 8 starts, seed 1, xtol_rel 1e-6, 1000 evaluations per
  * start.
  */
-rb_status rb_tune_create(const rb_params *p, const rb_sim_options *o, rb_tune **out, rb_error *err);
+rb_status rb_tune_create(const rb_params *p, const rb_analysis_options *a, rb_tune **out, rb_error *err);
 void rb_tune_destroy(rb_tune *t);
 
 /** Adds a gain to tune (each at most once), with default bounds until rb_tune_set_bounds. */

@@ -46,6 +46,8 @@ int main(void)
     F(rb_sim_options, tip_deflection); F(rb_sim_options, rtol); F(rb_sim_options, atol);
     F(rb_sim_options, duration); F(rb_sim_options, step); F(rb_sim_options, max_steps);
     F(rb_sim_options, control); F(rb_sim_options, method);
+    S(rb_analysis_options); F(rb_analysis_options, model); F(rb_analysis_options, speed);
+    F(rb_analysis_options, hub); F(rb_analysis_options, control);
     S(rb_sample); F(rb_sample, t); F(rb_sample, tip_deflection); F(rb_sample, tip_axial);
     F(rb_sample, hub_angle); F(rb_sample, hub_speed); F(rb_sample, hub_acceleration);
     F(rb_sample, hub_torque); F(rb_sample, root_shear); F(rb_sample, root_moment);

@@ -27,6 +27,7 @@
 
 #include "alloc_inject.h"
 #include "rotbeam.h"
+#include "analysis_of.h"
 
 #define DATA(name) ROTBEAM_TEST_DATA "/" name
 #define EXAMPLE(name) ROTBEAM_TEST_DATA "/../../examples/" name
@@ -357,7 +358,7 @@ static rb_status stability_digest(digest *d, rb_error *err, double sample_time, 
     o.control.sample_time = sample_time;
     o.control.delay = delay;
     rb_stability *st = NULL;
-    rb_status s = rb_stability_create(&p, &o, &st, err);
+    rb_status s = rb_stability_create(&p, ANALYSIS(&o), &st, err);
     if (s == RB_OK) {
         int n = rb_stability_count(st);
         dg_int(d, n);
@@ -391,7 +392,7 @@ static rb_status op_largest_g3(digest *d, rb_error *err)
     short_run(&o, RB_MODEL_SIMPLIFIED);
     ppf_mef(&o);
     double g3 = NAN;
-    rb_status s = rb_stability_largest_g3(&p, &o, 1000.0, &g3, err);
+    rb_status s = rb_stability_largest_g3(&p, ANALYSIS(&o), 1000.0, &g3, err);
     if (s == RB_OK) {
         assert_true(g3 > 0.0 && g3 < 1000.0); /* found by bisection: many stability analyses */
         dg_double(d, g3);
@@ -408,7 +409,7 @@ static rb_status op_plant(digest *d, rb_error *err)
     o.speed = 3.0;
     o.control.ppf_patch_length = 0.11;
     rb_plant *pl = NULL;
-    rb_status s = rb_plant_create(&p, &o, &pl, err);
+    rb_status s = rb_plant_create(&p, ANALYSIS(&o), &pl, err);
     if (s == RB_OK) {
         int nx, nu, ny;
         rb_plant_size(pl, &nx, &nu, &ny);
@@ -442,7 +443,7 @@ static rb_status op_tune(digest *d, rb_error *err)
     static const double speeds[] = {0.3, 4.5};
     rb_tune *t = NULL;
     rb_tune_result r;
-    rb_status s = rb_tune_create(&p, &o, &t, err);
+    rb_status s = rb_tune_create(&p, ANALYSIS(&o), &t, err);
     if (s == RB_OK) s = rb_tune_add_gain(t, RB_TUNE_MEF_G2, err);
     if (s == RB_OK) s = rb_tune_add_gain(t, RB_TUNE_MEF_G3, err);
     if (s == RB_OK) s = rb_tune_set_speeds(t, speeds, 2, err);

@@ -25,6 +25,7 @@
 #include "dynamics/dynamics.h"
 #include "fe/assembly.h"
 #include "rotbeam.h"
+#include "analysis_of.h"
 #include "sim_trace.h"
 
 static rb_sim_options ppf_options(double g, double speed)
@@ -76,7 +77,7 @@ static void test_ppf_characteristic_polynomial(void **state)
     rb_sim_options o = ppf_options(g, 0.0);
     rb_stability *s = NULL;
     rb_error err;
-    if (rb_stability_create(&p, &o, &s, &err) != RB_OK) fail_msg("%s", err.message);
+    if (rb_stability_create(&p, ANALYSIS(&o), &s, &err) != RB_OK) fail_msg("%s", err.message);
     rb_fe *fe = NULL;
     assert_int_equal(rb_fe_create(&p, &fe, NULL), RB_OK);
     /* S picks theta at node 1 (x = 0.55): transverse DOF index 1; G = g / (S K^-1 S^T) */
@@ -125,7 +126,7 @@ static void test_ppf_gain_bound(void **state)
     for (int i = 0; i < 3; i++) {
         rb_sim_options o = ppf_options(gains[i], 0.0);
         rb_stability *s = NULL;
-        assert_int_equal(rb_stability_create(&p, &o, &s, NULL), RB_OK);
+        assert_int_equal(rb_stability_create(&p, ANALYSIS(&o), &s, NULL), RB_OK);
         /* below the bound nothing is in the right half plane (undamped high modes are marginal) */
         if (want[i] == RB_UNSTABLE) assert_int_equal(rb_stability_verdict(s), RB_UNSTABLE);
         else assert_int_not_equal(rb_stability_verdict(s), RB_UNSTABLE);
@@ -194,7 +195,7 @@ static void test_mef_effective_inertia_bound(void **state)
     for (int i = 0; i < 4; i++) {
         rb_sim_options o = mef_options(90, 30, g3s[i], 0.0);
         rb_stability *s = NULL;
-        assert_int_equal(rb_stability_create(&p, &o, &s, NULL), RB_OK);
+        assert_int_equal(rb_stability_create(&p, ANALYSIS(&o), &s, NULL), RB_OK);
         const double Jeff = rb_stability_effective_inertia(s);
         if (!(fabs(Jeff - (J - (1 + g3s[i]) * c)) < 1e-9 * J)) fail_msg("g3 %g: Jeff %.12g, want %.12g", g3s[i], Jeff, J - (1 + g3s[i]) * c);
         assert_int_not_equal(rb_stability_verdict(s), RB_UNSTABLE);
@@ -207,7 +208,7 @@ static void test_mef_effective_inertia_bound(void **state)
     for (int side = 0; side < 2; side++) {
         rb_sim_options o = mef_options(90, 30, g3star * (side ? 1.01 : 0.99), 0.0);
         rb_stability *s = NULL;
-        assert_int_equal(rb_stability_create(&p, &o, &s, NULL), RB_OK);
+        assert_int_equal(rb_stability_create(&p, ANALYSIS(&o), &s, NULL), RB_OK);
         if (side) assert_int_equal(rb_stability_verdict(s), RB_UNSTABLE);
         else assert_int_not_equal(rb_stability_verdict(s), RB_UNSTABLE);
         rb_stability_destroy(s);
@@ -337,7 +338,7 @@ static void test_decay_matches_least_damped(void **state)
     o.control.ppf_patch_length = 0.11;
     p.damping_stiffness = 2e-3;
     rb_stability *s = NULL;
-    assert_int_equal(rb_stability_create(&p, &o, &s, NULL), RB_OK);
+    assert_int_equal(rb_stability_create(&p, ANALYSIS(&o), &s, NULL), RB_OK);
     assert_int_equal(rb_stability_verdict(s), RB_STABLE);
     rb_eigenvalue ev;
     rb_stability_get(s, rb_stability_least_damped(s), &ev);
@@ -381,7 +382,7 @@ static void test_plant_linearization(void **state)
     o.speed = 1.0;
     rb_plant *pl = NULL;
     rb_error err;
-    if (rb_plant_create(&p, &o, &pl, &err) != RB_OK) fail_msg("%s", err.message);
+    if (rb_plant_create(&p, ANALYSIS(&o), &pl, &err) != RB_OK) fail_msg("%s", err.message);
     int nx, nu, ny;
     rb_plant_size(pl, &nx, &nu, &ny);
     assert_int_equal(nu, 2);

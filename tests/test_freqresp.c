@@ -25,6 +25,7 @@
 
 #include "control/linear.h"
 #include "rotbeam.h"
+#include "analysis_of.h"
 
 #define NU 2
 #define NY 4
@@ -34,7 +35,7 @@ static double complex *eval_fr(const rb_params *p, const rb_sim_options *o, rb_l
 {
     rb_freqresp *f = NULL;
     rb_error err = {0};
-    rb_status st = rb_freqresp_create(p, o, loop, &f, &err);
+    rb_status st = rb_freqresp_create(p, ANALYSIS(o), loop, &f, &err);
     if (st != RB_OK) fail_msg("rb_freqresp_create: %s", err.message);
     double *re = malloc(sizeof(double) * n * NY * NU), *im = malloc(sizeof(double) * n * NY * NU);
     st = rb_freqresp_eval(f, n, w, re, im, NULL, NULL, NULL, &err);
@@ -110,7 +111,7 @@ static void compare_with_dense(rb_dyn_model model, double speed, int elements, d
     double complex *G = eval_fr(&p, &o, RB_LOOP_OPEN, n, w);
     rb_plant *pl = NULL;
     rb_error err = {0};
-    assert_int_equal(rb_plant_create(&p, &o, &pl, &err), RB_OK);
+    assert_int_equal(rb_plant_create(&p, ANALYSIS(&o), &pl, &err), RB_OK);
     double complex *R = malloc(sizeof *R * n * NY * NU);
     for (int k = 0; k < n; k++) dense_plant(pl, w[k], R + k * NY * NU);
     for (int oo = 0; oo < NY; oo++)
@@ -252,7 +253,7 @@ static void test_two_element_exact(void **s)
     /* magnitude and phase of the double integrator at DC: inf and -180 degrees */
     rb_freqresp *f = NULL;
     rb_error err = {0};
-    assert_int_equal(rb_freqresp_create(&p, &o, RB_LOOP_OPEN, &f, &err), RB_OK);
+    assert_int_equal(rb_freqresp_create(&p, ANALYSIS(&o), RB_LOOP_OPEN, &f, &err), RB_OK);
     double mag[3 * NY * NU], ph[3 * NY * NU];
     const double w3[3] = {0.0, 1e-3, 1e-2};
     int und = -1;
@@ -286,7 +287,7 @@ static void test_closed_ppf(void **s)
     double complex *G = eval_fr(&p, &o, RB_LOOP_CLOSED, n, w);
     rb_plant *pl = NULL;
     rb_error err = {0};
-    assert_int_equal(rb_plant_create(&p, &o, &pl, &err), RB_OK);
+    assert_int_equal(rb_plant_create(&p, ANALYSIS(&o), &pl, &err), RB_OK);
     rb_linear *l = NULL;
     assert_int_equal(rb_linear_create(&p, &o, &l, &err), RB_OK); /* for the gain G = g / (S K0^-1 S^T) */
     const double Gain = l->d->G, wf = o.control.ppf_frequency, xf = o.control.ppf_damping;
@@ -380,11 +381,11 @@ static void test_bad_input(void **s)
     o.model = RB_MODEL_SIMPLIFIED;
     rb_freqresp *f = NULL;
     rb_error err = {0};
-    assert_int_equal(rb_freqresp_create(&p, &o, RB_LOOP_CLOSED, &f, &err), RB_ERR_INVALID);
+    assert_int_equal(rb_freqresp_create(&p, ANALYSIS(&o), RB_LOOP_CLOSED, &f, &err), RB_ERR_INVALID);
     assert_null(f);
     assert_non_null(strstr(err.message, "no controller"));
-    assert_int_equal(rb_freqresp_create(NULL, &o, RB_LOOP_OPEN, &f, &err), RB_ERR_INVALID);
-    assert_int_equal(rb_freqresp_create(&p, &o, RB_LOOP_OPEN, &f, &err), RB_OK);
+    assert_int_equal(rb_freqresp_create(NULL, ANALYSIS(&o), RB_LOOP_OPEN, &f, &err), RB_ERR_INVALID);
+    assert_int_equal(rb_freqresp_create(&p, ANALYSIS(&o), RB_LOOP_OPEN, &f, &err), RB_OK);
     double mag[3 * NY * NU];
     const double neg[2] = {-1.0, 2.0}, flat[3] = {1.0, 2.0, 2.0}, down[2] = {3.0, 1.0}, bad[2] = {1.0, NAN};
     assert_int_equal(rb_freqresp_eval(f, 0, neg, NULL, NULL, mag, NULL, NULL, &err), RB_ERR_INVALID);
@@ -405,7 +406,7 @@ static void test_bad_input(void **s)
     /* the full model at speed: no DC limit, refused with the reason */
     o.model = RB_MODEL_FULL;
     o.speed = 1.0;
-    assert_int_equal(rb_freqresp_create(&p, &o, RB_LOOP_OPEN, &f, &err), RB_OK);
+    assert_int_equal(rb_freqresp_create(&p, ANALYSIS(&o), RB_LOOP_OPEN, &f, &err), RB_OK);
     const double zero[1] = {0.0};
     assert_int_equal(rb_freqresp_eval(f, 1, zero, NULL, NULL, mag, NULL, NULL, &err), RB_ERR_UNSUPPORTED);
     rb_freqresp_destroy(f);

@@ -30,6 +30,7 @@
 
 #include "control/linear.h"
 #include "rotbeam.h"
+#include "analysis_of.h"
 
 #define NU 2
 #define NY 4
@@ -39,7 +40,7 @@ static double complex *eval_fr(const rb_params *p, const rb_sim_options *o, rb_l
 {
     rb_freqresp *f = NULL;
     rb_error err = {0};
-    rb_status st = rb_freqresp_create(p, o, loop, &f, &err);
+    rb_status st = rb_freqresp_create(p, ANALYSIS(o), loop, &f, &err);
     if (st != RB_OK) fail_msg("rb_freqresp_create: %s", err.message);
     double *re = malloc(sizeof(double) * n * NY * NU), *im = malloc(sizeof(double) * n * NY * NU);
     st = rb_freqresp_eval(f, n, w, re, im, NULL, NULL, NULL, &err);
@@ -287,7 +288,7 @@ static void compare_with_reference(const char *what, const rb_params *p, const r
     po.control.sample_time = 0;
     rb_plant *pl = NULL;
     rb_error err = {0};
-    assert_int_equal(rb_plant_create(p, &po, &pl, &err), RB_OK);
+    assert_int_equal(rb_plant_create(p, ANALYSIS(&po), &pl, &err), RB_OK);
     int nx, nu, ny, ia = -1, iad = -1;
     rb_plant_size(pl, &nx, &nu, &ny);
     for (int i = 0; i < nx; i++) {
@@ -513,7 +514,7 @@ static void test_bad_input(void **s)
     o.control.sample_time = 0.01;
     rb_freqresp *f = NULL;
     rb_error err = {0};
-    assert_int_equal(rb_freqresp_create(&p, &o, RB_LOOP_CLOSED, &f, &err), RB_OK);
+    assert_int_equal(rb_freqresp_create(&p, ANALYSIS(&o), RB_LOOP_CLOSED, &f, &err), RB_OK);
     double mag[2 * NY * NU];
     const double above[2] = {1.0, 400.0}, zero[1] = {0.0}, nyq[1] = {M_PI / 0.01};
     assert_int_equal(rb_freqresp_eval(f, 2, above, NULL, NULL, mag, NULL, NULL, &err), RB_ERR_RANGE);

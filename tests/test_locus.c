@@ -1,5 +1,5 @@
 /*
- * Root loci (rb_locus_compute) against what the tool computes independently:
+ * Root loci (rb_locus_create) against what the tool computes independently:
  *  - the stability boundary in mef.g3 for the paper's case 2 (simplified, 0.3 rad/s, PPF + MEF,
  *    g1 = 90, g2 = 30) against rb_stability_largest_g3 (bisection on the verdict, 1e-6) and the
  *    effective-inertia bound I_h/I_b ~ 24.7 of NOTES.md;
@@ -26,10 +26,10 @@
 
 #include "rotbeam.h"
 
-static void case2(rb_params *p, rb_sim_options *o)
+static void case2(rb_params *p, rb_analysis_options *o)
 {
     rb_params_default(p);
-    rb_sim_options_default(o);
+    rb_analysis_options_default(o);
     o->model = RB_MODEL_SIMPLIFIED;
     o->speed = 0.3;
     o->control.ppf_enabled = 1;
@@ -38,7 +38,7 @@ static void case2(rb_params *p, rb_sim_options *o)
     o->control.mef_g2 = 30;
 }
 
-static rb_status set_g3(void *user, double value, rb_params *p, rb_sim_options *o, rb_error *err)
+static rb_status set_g3(void *user, double value, rb_params *p, rb_analysis_options *o, rb_error *err)
 {
     (void)user;
     (void)err;
@@ -47,13 +47,13 @@ static rb_status set_g3(void *user, double value, rb_params *p, rb_sim_options *
     return RB_OK;
 }
 
-static rb_status set_nothing(void *user, double value, rb_params *p, rb_sim_options *o, rb_error *err)
+static rb_status set_nothing(void *user, double value, rb_params *p, rb_analysis_options *o, rb_error *err)
 {
     (void)user;
     (void)err;
     (void)value;
     case2(p, o);
-    o->duration = 5.0; /* not part of the loop */
+    /* value not used: the loop is the same at every value */
     return RB_OK;
 }
 
@@ -63,13 +63,13 @@ static void test_g3_boundary(void **s)
     const double v[] = {0, 5, 10, 15, 20, 25, 30};
     rb_locus *l = NULL;
     rb_error err = {0};
-    assert_int_equal(rb_locus_compute(set_g3, NULL, v, 7, 4, &l, &err), RB_OK);
+    assert_int_equal(rb_locus_create(set_g3, NULL, v, 7, 4, &l, &err), RB_OK);
     assert_int_equal(rb_locus_crossing_count(l), 1);
     double x;
     int above;
     rb_locus_crossing(l, 0, &x, &above);
     rb_params p;
-    rb_sim_options o;
+    rb_analysis_options o;
     case2(&p, &o);
     double g3 = 0;
     assert_int_equal(rb_stability_largest_g3(&p, &o, 30.0, &g3, &err), RB_OK);
@@ -87,7 +87,7 @@ static void test_g3_boundary(void **s)
     assert_true(cre > 100.0);
     /* each branch point is an eigenvalue of rb_stability at that value */
     for (int j = 0; j < 7; j++) {
-        rb_sim_options oj = o;
+        rb_analysis_options oj = o;
         oj.control.mef_g3 = v[j];
         rb_stability *st = NULL;
         if (rb_stability_create(&p, &oj, &st, &err) != RB_OK) continue; /* singular: not tracked */
@@ -109,13 +109,13 @@ static void test_g3_boundary(void **s)
 }
 
 /* PPF at rest, weak coupling, the filter frequency swept through the first clamped mode */
-static rb_status set_wf(void *user, double value, rb_params *p, rb_sim_options *o, rb_error *err)
+static rb_status set_wf(void *user, double value, rb_params *p, rb_analysis_options *o, rb_error *err)
 {
     (void)user;
     (void)err;
     rb_params_default(p);
     p->elements = 10;
-    rb_sim_options_default(o);
+    rb_analysis_options_default(o);
     o->model = RB_MODEL_SIMPLIFIED;
     o->speed = 0.0;
     o->control.ppf_enabled = 1;
@@ -135,7 +135,7 @@ static void test_crossing_branches(void **s)
     for (int j = 0; j < 14; j++) v[j] = 3.0 + 0.2 * j;
     rb_locus *l = NULL;
     rb_error err = {0};
-    assert_int_equal(rb_locus_compute(set_wf, NULL, v, 14, 3, &l, &err), RB_OK);
+    assert_int_equal(rb_locus_create(set_wf, NULL, v, 14, 3, &l, &err), RB_OK);
     int swapped_by_sorting = 0;
     double worst_f = 0, worst_b = 0, min_mac = 1;
     for (int j = 0; j < 14; j++) {
@@ -156,7 +156,7 @@ static void test_crossing_branches(void **s)
     rb_locus_destroy(l);
 }
 
-static rb_status set_gain(void *user, double value, rb_params *p, rb_sim_options *o, rb_error *err)
+static rb_status set_gain(void *user, double value, rb_params *p, rb_analysis_options *o, rb_error *err)
 {
     set_wf(user, 4.3, p, o, err);
     o->control.ppf_gain = value;
@@ -172,7 +172,7 @@ static void test_ppf_divergence(void **s)
     const double v[] = {0.5, 0.7, 0.9, 1.1, 1.3};
     rb_locus *l = NULL;
     rb_error err = {0};
-    assert_int_equal(rb_locus_compute(set_gain, NULL, v, 5, 3, &l, &err), RB_OK);
+    assert_int_equal(rb_locus_create(set_gain, NULL, v, 5, 3, &l, &err), RB_OK);
     assert_int_equal(rb_locus_crossing_count(l), 1);
     double x, im;
     int above, branch;
@@ -187,7 +187,7 @@ static void test_ppf_divergence(void **s)
     rb_locus_destroy(l);
 }
 
-static rb_status set_delay(void *user, double value, rb_params *p, rb_sim_options *o, rb_error *err)
+static rb_status set_delay(void *user, double value, rb_params *p, rb_analysis_options *o, rb_error *err)
 {
     set_wf(user, 4.3, p, o, err);
     p->elements = 4;
@@ -209,14 +209,14 @@ static void test_digital_crossing(void **s)
     rb_locus *l = NULL;
     rb_error err = {0};
     const double T = 0.01;
-    assert_int_equal(rb_locus_compute(set_delay, NULL, v, 21, 3, &l, &err), RB_OK);
+    assert_int_equal(rb_locus_create(set_delay, NULL, v, 21, 3, &l, &err), RB_OK);
     assert_true(rb_locus_crossing_count(l) >= 1);
     double x, im;
     int above, branch;
     rb_locus_crossing(l, 0, &x, &above);
     rb_locus_crossing_mode(l, 0, &branch, NULL, &im);
     rb_params p;
-    rb_sim_options o;
+    rb_analysis_options o;
     double re_side[2], im_side[2];
     for (int side = 0; side < 2; side++) {
         set_delay(NULL, x * (1 + (side ? 2e-6 : -2e-6)), &p, &o, &err);
@@ -252,13 +252,13 @@ static void test_bad_input(void **s)
     const double v[] = {0, 1, 2}, flat[] = {1, 1};
     rb_locus *l = NULL;
     rb_error err = {0};
-    assert_int_equal(rb_locus_compute(set_nothing, NULL, v, 3, 3, &l, &err), RB_ERR_INVALID);
+    assert_int_equal(rb_locus_create(set_nothing, NULL, v, 3, 3, &l, &err), RB_ERR_INVALID);
     assert_non_null(strstr(err.message, "does not change the closed loop"));
     assert_null(l);
-    assert_int_equal(rb_locus_compute(set_g3, NULL, v, 1, 3, &l, &err), RB_ERR_RANGE);
-    assert_int_equal(rb_locus_compute(set_g3, NULL, flat, 2, 3, &l, &err), RB_ERR_RANGE);
-    assert_int_equal(rb_locus_compute(set_g3, NULL, v, 3, 0, &l, &err), RB_ERR_RANGE);
-    assert_int_equal(rb_locus_compute(NULL, NULL, v, 3, 3, &l, &err), RB_ERR_INVALID);
+    assert_int_equal(rb_locus_create(set_g3, NULL, v, 1, 3, &l, &err), RB_ERR_RANGE);
+    assert_int_equal(rb_locus_create(set_g3, NULL, flat, 2, 3, &l, &err), RB_ERR_RANGE);
+    assert_int_equal(rb_locus_create(set_g3, NULL, v, 3, 0, &l, &err), RB_ERR_RANGE);
+    assert_int_equal(rb_locus_create(NULL, NULL, v, 3, 3, &l, &err), RB_ERR_INVALID);
     rb_locus_destroy(NULL);
 }
 

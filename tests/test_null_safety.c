@@ -23,6 +23,7 @@
 typedef struct fixture {
     rb_params p;
     rb_sim_options o;
+    rb_analysis_options a;
     rb_modal_options mo;
     rb_model *model;
     rb_modal *modal;
@@ -44,14 +45,15 @@ static int setup(void **state)
     rb_sim_options_default(&F.o);
     F.o.duration = 0.02;
     F.o.step = 0.01;
+    rb_sim_options_analysis(&F.o, &F.a);
     rb_modal_options_default(&F.mo);
     F.mo.count = 2;
     const double speeds[2] = {0.0, 1.0};
     const int h = 1;
     if (rb_model_create(&F.model, NULL) || rb_modal_create(&F.p, &F.mo, &F.modal, NULL) ||
         rb_campbell_create_shapes(&F.p, &F.mo, speeds, 2, NULL, NULL, &F.camp, NULL) ||
-        rb_stability_create(&F.p, &F.o, &F.stab, NULL) || rb_plant_create(&F.p, &F.o, &F.plant, NULL) ||
-        rb_tune_create(&F.p, &F.o, &F.tune, NULL) || rb_sim_create(&F.p, &F.o, &F.sim, NULL) ||
+        rb_stability_create(&F.p, &F.a, &F.stab, NULL) || rb_plant_create(&F.p, &F.a, &F.plant, NULL) ||
+        rb_tune_create(&F.p, &F.a, &F.tune, NULL) || rb_sim_create(&F.p, &F.o, &F.sim, NULL) ||
         rb_campbell_crossings(F.camp, &h, 1, &F.cross, NULL))
         return -1;
     return 0;
@@ -73,11 +75,11 @@ static int teardown(void **state)
 
 static int progress_ok(void *u, double f) { (void)u; (void)f; return 0; }
 
-static rb_status locus_setup(void *u, double value, rb_params *p, rb_sim_options *o, rb_error *err)
+static rb_status locus_setup(void *u, double value, rb_params *p, rb_analysis_options *o, rb_error *err)
 {
     (void)u; (void)err;
     *p = F.p;
-    *o = F.o;
+    *o = F.a;
     o->control.mef_enabled = 1;
     o->control.mef_g3 = value;
     return RB_OK;
@@ -150,9 +152,15 @@ static rb_status locus_setup(void *u, double value, rb_params *p, rb_sim_options
     X(rb_sim_get_stats, rb_sim_stats st; rb_sim_get_stats(NULL, &st); rb_sim_get_stats(F.sim, NULL)) \
     X(rb_sim_output_time, (void)rb_sim_output_time(0.0, 0.01))                                       \
     X(rb_model_sim_options, rb_sim_options so; INV(rb_model_sim_options(NULL, &so, NULL)); INV(rb_model_sim_options(F.model, NULL, NULL))) \
+    X(rb_analysis_options_default, rb_analysis_options_default(NULL))                                \
+    X(rb_analysis_options_check, INV(rb_analysis_options_check(NULL, NULL)))                         \
+    X(rb_sim_options_analysis, rb_analysis_options an; rb_sim_options_analysis(NULL, &an);           \
+      rb_sim_options_analysis(&F.o, NULL))                                                           \
+    X(rb_model_analysis_options, rb_analysis_options an; INV(rb_model_analysis_options(NULL, &an, NULL)); \
+      INV(rb_model_analysis_options(F.model, NULL, NULL)))                                           \
     X(rb_verdict_name, assert_non_null(rb_verdict_name(RB_STABLE)))                                  \
-    X(rb_stability_create, rb_stability *s = NULL; INV(rb_stability_create(NULL, &F.o, &s, NULL)); \
-      INV(rb_stability_create(&F.p, NULL, &s, NULL)); INV(rb_stability_create(&F.p, &F.o, NULL, NULL)); assert_null(s)) \
+    X(rb_stability_create, rb_stability *s = NULL; INV(rb_stability_create(NULL, &F.a, &s, NULL)); \
+      INV(rb_stability_create(&F.p, NULL, &s, NULL)); INV(rb_stability_create(&F.p, &F.a, NULL, NULL)); assert_null(s)) \
     X(rb_stability_destroy, rb_stability_destroy(NULL))                                              \
     X(rb_stability_count, assert_int_equal(rb_stability_count(NULL), 0))                             \
     X(rb_stability_get, rb_eigenvalue e; INV(rb_stability_get(NULL, 0, &e)); INV(rb_stability_get(F.stab, 0, NULL))) \
@@ -160,14 +168,14 @@ static rb_status locus_setup(void *u, double value, rb_params *p, rb_sim_options
     X(rb_stability_least_damped, assert_int_equal(rb_stability_least_damped(NULL), -1))              \
     X(rb_stability_least_damped_lowest, assert_int_equal(rb_stability_least_damped_lowest(NULL, 3), -1)) \
     X(rb_stability_least_damped_below, assert_int_equal(rb_stability_least_damped_below(NULL, 1.0), -1)) \
-    X(rb_stability_mode_cutoff, double c; INV(rb_stability_mode_cutoff(NULL, &F.o, 3, &c, NULL));   \
-      INV(rb_stability_mode_cutoff(&F.p, NULL, 3, &c, NULL)); INV(rb_stability_mode_cutoff(&F.p, &F.o, 3, NULL, NULL))) \
+    X(rb_stability_mode_cutoff, double c; INV(rb_stability_mode_cutoff(NULL, &F.a, 3, &c, NULL));   \
+      INV(rb_stability_mode_cutoff(&F.p, NULL, 3, &c, NULL)); INV(rb_stability_mode_cutoff(&F.p, &F.a, 3, NULL, NULL))) \
     X(rb_stability_effective_inertia, assert_true(isnan(rb_stability_effective_inertia(NULL))))      \
     X(rb_stability_sample_time, double T = rb_stability_sample_time(NULL); assert_true(isnan(T) || T == 0)) \
-    X(rb_stability_largest_g3, double g; INV(rb_stability_largest_g3(NULL, &F.o, 1, &g, NULL));      \
-      INV(rb_stability_largest_g3(&F.p, NULL, 1, &g, NULL)); INV(rb_stability_largest_g3(&F.p, &F.o, 1, NULL, NULL))) \
-    X(rb_plant_create, rb_plant *pl = NULL; INV(rb_plant_create(NULL, &F.o, &pl, NULL));       \
-      INV(rb_plant_create(&F.p, NULL, &pl, NULL)); INV(rb_plant_create(&F.p, &F.o, NULL, NULL)); assert_null(pl)) \
+    X(rb_stability_largest_g3, double g; INV(rb_stability_largest_g3(NULL, &F.a, 1, &g, NULL));      \
+      INV(rb_stability_largest_g3(&F.p, NULL, 1, &g, NULL)); INV(rb_stability_largest_g3(&F.p, &F.a, 1, NULL, NULL))) \
+    X(rb_plant_create, rb_plant *pl = NULL; INV(rb_plant_create(NULL, &F.a, &pl, NULL));       \
+      INV(rb_plant_create(&F.p, NULL, &pl, NULL)); INV(rb_plant_create(&F.p, &F.a, NULL, NULL)); assert_null(pl)) \
     X(rb_plant_destroy, rb_plant_destroy(NULL))                                                      \
     X(rb_plant_size, int a, b, c; rb_plant_size(NULL, &a, &b, &c); rb_plant_size(F.plant, NULL, NULL, NULL)) \
     X(rb_plant_matrix, assert_null(rb_plant_matrix(NULL, 'A')))                                      \
@@ -178,8 +186,8 @@ static rb_status locus_setup(void *u, double value, rb_params *p, rb_sim_options
     X(rb_tune_gain_from_name, assert_int_equal(rb_tune_gain_from_name(NULL), -1))                    \
     X(rb_tune_objective_name, (void)rb_tune_objective_name(RB_TUNE_DAMPING))                         \
     X(rb_tune_algorithm_name, (void)rb_tune_algorithm_name(RB_TUNE_COBYLA))                          \
-    X(rb_tune_create, rb_tune *t = NULL; INV(rb_tune_create(NULL, &F.o, &t, NULL)); INV(rb_tune_create(&F.p, NULL, &t, NULL)); \
-      INV(rb_tune_create(&F.p, &F.o, NULL, NULL)); assert_null(t))                                   \
+    X(rb_tune_create, rb_tune *t = NULL; INV(rb_tune_create(NULL, &F.a, &t, NULL)); INV(rb_tune_create(&F.p, NULL, &t, NULL)); \
+      INV(rb_tune_create(&F.p, &F.a, NULL, NULL)); assert_null(t))                                   \
     X(rb_tune_destroy, rb_tune_destroy(NULL))                                                        \
     X(rb_tune_add_gain, INV(rb_tune_add_gain(NULL, RB_TUNE_MEF_G1, NULL)))                           \
     X(rb_tune_set_bounds, INV(rb_tune_set_bounds(NULL, RB_TUNE_MEF_G1, 0, 1, NULL)))                 \
@@ -222,21 +230,21 @@ static rb_status locus_setup(void *u, double value, rb_params *p, rb_sim_options
     X(rb_model_properties_path, assert_null(rb_model_properties_path(NULL)))                           \
     X(rb_model_torque_path, assert_null(rb_model_torque_path(NULL)))                                   \
     X(rb_stop_reason_name, assert_non_null(rb_stop_reason_name((rb_stop_reason)0)))                    \
-    X(rb_plant_reduce, rb_plant *pl = NULL; INV(rb_plant_reduce(NULL, &F.o, 2, 1, &pl, NULL));        \
-      INV(rb_plant_reduce(&F.p, NULL, 2, 1, &pl, NULL)); INV(rb_plant_reduce(&F.p, &F.o, 2, 1, NULL, NULL))) \
+    X(rb_plant_reduce, rb_plant *pl = NULL; INV(rb_plant_reduce(NULL, &F.a, 2, 1, &pl, NULL));        \
+      INV(rb_plant_reduce(&F.p, NULL, 2, 1, &pl, NULL)); INV(rb_plant_reduce(&F.p, &F.a, 2, 1, NULL, NULL))) \
     X(rb_plant_freqresp, const double w[1] = {1.0}; double re[64], im[64];                             \
       INV(rb_plant_freqresp(NULL, 1, w, re, im, NULL)); INV(rb_plant_freqresp(F.plant, 1, NULL, re, im, NULL)); \
       (void)rb_plant_freqresp(F.plant, 1, w, NULL, NULL, NULL)) /* re, im optional */                  \
-    X(rb_locus_compute, rb_locus *l = NULL; const double v[2] = {0, 1};                                \
-      INV(rb_locus_compute(NULL, NULL, v, 2, 2, &l, NULL));                                            \
-      INV(rb_locus_compute(locus_setup, NULL, NULL, 2, 2, &l, NULL));                                  \
-      INV(rb_locus_compute(locus_setup, NULL, v, 2, 2, NULL, NULL)))                                   \
+    X(rb_locus_create, rb_locus *l = NULL; const double v[2] = {0, 1};                                \
+      INV(rb_locus_create(NULL, NULL, v, 2, 2, &l, NULL));                                            \
+      INV(rb_locus_create(locus_setup, NULL, NULL, 2, 2, &l, NULL));                                  \
+      INV(rb_locus_create(locus_setup, NULL, v, 2, 2, NULL, NULL)))                                   \
     X(rb_locus_destroy, rb_locus_destroy(NULL))                                                        \
     X(rb_locus_point_count, assert_int_equal(rb_locus_point_count(NULL), 0))                          \
     X(rb_locus_mode_count, assert_int_equal(rb_locus_mode_count(NULL), 0))                            \
     X(rb_locus_get, double v, re, im; rb_verdict vd; INV(rb_locus_get(NULL, 0, 0, &v, &re, &im, &vd)); \
       rb_locus *l = NULL; const double vals[2] = {0, 1};                                               \
-      assert_int_equal(rb_locus_compute(locus_setup, NULL, vals, 2, 2, &l, NULL), RB_OK);              \
+      assert_int_equal(rb_locus_create(locus_setup, NULL, vals, 2, 2, &l, NULL), RB_OK);              \
       assert_int_equal(rb_locus_get(l, 0, 0, NULL, NULL, NULL, NULL), RB_OK); /* outputs optional */   \
       rb_locus_destroy(l))                                                                             \
     X(rb_locus_crossing_count, assert_int_equal(rb_locus_crossing_count(NULL), 0))                    \
@@ -244,9 +252,9 @@ static rb_status locus_setup(void *u, double value, rb_params *p, rb_sim_options
     X(rb_locus_crossing_mode, double re, im; int br; INV(rb_locus_crossing_mode(NULL, 0, &br, &re, &im))) \
     X(rb_locus_mac, assert_true(isnan(rb_locus_mac(NULL, 0, 0))))                                      \
     X(rb_loop_name, assert_non_null(rb_loop_name(RB_LOOP_OPEN)))                                       \
-    X(rb_freqresp_create, rb_freqresp *f = NULL; INV(rb_freqresp_create(NULL, &F.o, RB_LOOP_OPEN, &f, NULL)); \
+    X(rb_freqresp_create, rb_freqresp *f = NULL; INV(rb_freqresp_create(NULL, &F.a, RB_LOOP_OPEN, &f, NULL)); \
       INV(rb_freqresp_create(&F.p, NULL, RB_LOOP_OPEN, &f, NULL));                                     \
-      INV(rb_freqresp_create(&F.p, &F.o, RB_LOOP_OPEN, NULL, NULL)))                                   \
+      INV(rb_freqresp_create(&F.p, &F.a, RB_LOOP_OPEN, NULL, NULL)))                                   \
     X(rb_freqresp_destroy, rb_freqresp_destroy(NULL))                                                  \
     X(rb_freqresp_loop, (void)rb_freqresp_loop(NULL))                                                  \
     X(rb_freqresp_state_count, assert_int_equal(rb_freqresp_state_count(NULL), 0))                    \
@@ -259,7 +267,7 @@ static rb_status locus_setup(void *u, double value, rb_params *p, rb_sim_options
     X(rb_freqresp_eval, const double w[1] = {1.0}; double re[64], im[64], mg[64], ph[64]; int u[64];   \
       INV(rb_freqresp_eval(NULL, 1, w, re, im, mg, ph, u, NULL));                                      \
       rb_freqresp *f = NULL;                                                                           \
-      assert_int_equal(rb_freqresp_create(&F.p, &F.o, RB_LOOP_OPEN, &f, NULL), RB_OK);                 \
+      assert_int_equal(rb_freqresp_create(&F.p, &F.a, RB_LOOP_OPEN, &f, NULL), RB_OK);                 \
       INV(rb_freqresp_eval(f, 1, NULL, re, im, mg, ph, u, NULL)); rb_freqresp_destroy(f))              \
     X(rb_oscillation_about_drift, const double ot[2] = {0, 1}; double om, oa;                          \
       INV(rb_oscillation_about_drift(NULL, ot, 2, 0, 1, &om, &oa, NULL)); assert_true(isnan(om));      \

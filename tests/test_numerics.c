@@ -19,6 +19,7 @@
 #include "fe/assembly.h"
 #include "modal/modal_internal.h"
 #include "rotbeam.h"
+#include "analysis_of.h"
 
 /* trace(M^-1 K_W) for the clamped in-plane simplified problem at speed W */
 static double dense_trace(const rb_params *p, double W)
@@ -155,7 +156,7 @@ static void test_delay_eigenvalues_left_out(void **state)
         o.control.delay = delays[i];
         rb_stability *s = NULL;
         rb_error err;
-        if (rb_stability_create(&p, &o, &s, &err) != RB_OK) fail_msg("delay %g: %s", delays[i], err.message);
+        if (rb_stability_create(&p, ANALYSIS(&o), &s, &err) != RB_OK) fail_msg("delay %g: %s", delays[i], err.message);
         const int n = rb_stability_count(s);
         if (i == 0) n0 = n;
         if (n != n0) fail_msg("delay %g: %d eigenvalues, %d without delay", delays[i], n, n0);
@@ -185,19 +186,19 @@ static void test_least_damped_of_lowest(void **state)
     o.control.mef_enabled = 1;
     o.control.mef_g2 = 2.0;
     rb_stability *s = NULL;
-    assert_int_equal(rb_stability_create(&p, &o, &s, NULL), RB_OK);
+    assert_int_equal(rb_stability_create(&p, ANALYSIS(&o), &s, NULL), RB_OK);
     const int all = rb_stability_least_damped(s);
     rb_eigenvalue ea, el;
     assert_int_equal(rb_stability_get(s, all, &ea), RB_OK);
     if (!(fabs(ea.damping_ratio) < 1e-6)) fail_msg("expected an undamped high mode, zeta %g", ea.damping_ratio);
     for (int K = 1; K <= 4; K++) {
         double cut = 0.0; /* the K lowest modes: below the open loop's cut-off (stability.c) */
-        assert_int_equal(rb_stability_mode_cutoff(&p, &o, K, &cut, NULL), RB_OK);
+        assert_int_equal(rb_stability_mode_cutoff(&p, ANALYSIS(&o), K, &cut, NULL), RB_OK);
         const int lo = rb_stability_least_damped_below(s, cut);
         assert_true(lo >= 0);
         assert_int_equal(rb_stability_get(s, lo, &el), RB_OK);
         rb_tune *t = NULL;
-        assert_int_equal(rb_tune_create(&p, &o, &t, NULL), RB_OK);
+        assert_int_equal(rb_tune_create(&p, ANALYSIS(&o), &t, NULL), RB_OK);
         assert_int_equal(rb_tune_add_gain(t, RB_TUNE_MEF_G2, NULL), RB_OK);
         const double sp = o.speed, g = o.control.mef_g2;
         assert_int_equal(rb_tune_set_speeds(t, &sp, 1, NULL), RB_OK);
@@ -273,7 +274,7 @@ static void test_rayleigh_damping_roots(void **state)
         o.speed = 0.0;
         rb_stability *s = NULL;
         rb_error err;
-        if (rb_stability_create(&p, &o, &s, &err) != RB_OK) fail_msg("b = %g: %s", p.damping_stiffness, err.message);
+        if (rb_stability_create(&p, ANALYSIS(&o), &s, &err) != RB_OK) fail_msg("b = %g: %s", p.damping_stiffness, err.message);
         if (rb_stability_count(s) != nref) fail_msg("b = %g: %d eigenvalues, expected %d", p.damping_stiffness,
                                                    rb_stability_count(s), nref);
         int got_real = 0;

@@ -25,6 +25,7 @@
 #include <stdlib.h>
 
 #include "rotbeam.h"
+#include "analysis_of.h"
 
 #define N 4001
 
@@ -148,10 +149,10 @@ static void test_study_steps(void **state)
     so.control.mef_g1 = 90;
     so.control.mef_g2 = 30;
     so.control.mef_g3 = 30;
-    assert_int_equal(rb_stability_create(&p, &so, &st, NULL), RB_OK);
+    assert_int_equal(rb_stability_create(&p, ANALYSIS(&so), &st, NULL), RB_OK);
     assert_int_equal(rb_stability_verdict(st), c2.verdict);
     rb_stability_destroy(st);
-    assert_int_equal(rb_stability_largest_g3(&p, &so, 30, &g3, NULL), RB_OK);
+    assert_int_equal(rb_stability_largest_g3(&p, ANALYSIS(&so), 30, &g3, NULL), RB_OK);
     assert_true(r.g3_largest == g3 && g3 > 24.0 && g3 < 24.8);
     assert_int_equal(rb_paper_get_case(s, 0, RB_PAPER_CASE_2B, &cb), RB_OK);
     assert_true(cb.used && fabs(cb.options.control.mef_g3 - 0.99 * g3) < 1e-12 * g3);

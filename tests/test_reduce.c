@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "rotbeam.h"
+#include "analysis_of.h"
 
 #define NW 60
 
@@ -83,13 +84,13 @@ static void convergence(rb_dyn_model model, double speed)
     p.damping_stiffness = 1e-4;
     rb_error err = {0};
     rb_plant *full = NULL;
-    assert_int_equal(rb_plant_create(&p, &o, &full, &err), RB_OK);
+    assert_int_equal(rb_plant_create(&p, ANALYSIS(&o), &full, &err), RB_OK);
     const int K[3] = {2, 4, 8};
     double e[2][3], eb[2][3];
     for (int sc = 0; sc < 2; sc++)
         for (int k = 0; k < 3; k++) {
             rb_plant *red = NULL;
-            if (rb_plant_reduce(&p, &o, K[k], sc, &red, &err) != RB_OK) fail_msg("%s", err.message);
+            if (rb_plant_reduce(&p, ANALYSIS(&o), K[k], sc, &red, &err) != RB_OK) fail_msg("%s", err.message);
             int nx;
             rb_plant_size(red, &nx, NULL, NULL);
             assert_int_equal(nx, 2 * (K[k] + 1));
@@ -130,10 +131,10 @@ static void test_bad_modes(void **s)
     o.model = RB_MODEL_SIMPLIFIED;
     rb_plant *red = NULL;
     rb_error err = {0};
-    assert_int_equal(rb_plant_reduce(&p, &o, 0, 0, &red, &err), RB_ERR_RANGE);
-    assert_int_equal(rb_plant_reduce(&p, &o, 7, 0, &red, &err), RB_ERR_RANGE); /* 7 DOFs: 6 flexible */
+    assert_int_equal(rb_plant_reduce(&p, ANALYSIS(&o), 0, 0, &red, &err), RB_ERR_RANGE);
+    assert_int_equal(rb_plant_reduce(&p, ANALYSIS(&o), 7, 0, &red, &err), RB_ERR_RANGE); /* 7 DOFs: 6 flexible */
     assert_null(red);
-    assert_int_equal(rb_plant_reduce(&p, &o, 6, 0, &red, &err), RB_OK);
+    assert_int_equal(rb_plant_reduce(&p, ANALYSIS(&o), 6, 0, &red, &err), RB_OK);
     rb_plant_destroy(red);
 }
 

@@ -28,6 +28,7 @@
 #include "fe/assembly.h"
 #include "fe/roundoff.h"
 #include "rotbeam.h"
+#include "analysis_of.h"
 
 /* k-th root (k = 1, 2, ...) of the clamped-free frequency equation with tip mass ratio mu */
 static double cantilever_root(int k, double mu)
@@ -191,7 +192,7 @@ static void test_refused(void **state)
     s = NULL;
     so.rtol = RB_DEFAULT_RTOL;
     rb_stability *sb = NULL;
-    expect_refused(rb_stability_create(&p, &so, &sb, &err), &err, 600);
+    expect_refused(rb_stability_create(&p, ANALYSIS(&so), &sb, &err), &err, 600);
     assert_null(sb);
     /* the limit depends on the beam: a stiffer, shorter beam has other matrices but the same
        n^4 growth; what is accepted is where the estimate is below the tolerance */
@@ -201,7 +202,7 @@ static void test_refused(void **state)
     p.elements = 300;
     const double r300 = estimate(&p);
     assert_true(r300 > RB_ROUNDOFF_TOL && r300 <= RB_ROUNDOFF_TOL_ASSEMBLED);
-    assert_int_equal(rb_stability_create(&p, &so, &sb, &err), RB_OK);
+    assert_int_equal(rb_stability_create(&p, ANALYSIS(&so), &sb, &err), RB_OK);
     rb_stability_destroy(sb);
     so.rtol = 1e-9;
     expect_refused(rb_sim_create(&p, &so, &s, &err), &err, 300);

@@ -25,6 +25,7 @@
 
 #include "linalg/expm.h"
 #include "rotbeam.h"
+#include "analysis_of.h"
 
 static double max_abs_diff(const double *a, const double *b, int n)
 {
@@ -186,7 +187,7 @@ static void test_one_element_exact(void **state)
         o.speed = 0.0;
         rb_stability *s = NULL;
         rb_error err;
-        if (rb_stability_create(&p, &o, &s, &err) != RB_OK) fail_msg("%s", err.message);
+        if (rb_stability_create(&p, ANALYSIS(&o), &s, &err) != RB_OK) fail_msg("%s", err.message);
         assert_true(rb_stability_sample_time(s) == T);
         double complex z[64], ref[64];
         const int nz = discrete_eigenvalues(s, T, z);
@@ -212,11 +213,11 @@ static void test_one_element_exact(void **state)
     o.speed = 0.0;
     rb_stability *s = NULL;
     rb_error err;
-    if (rb_stability_create(&p, &o, &s, &err) != RB_OK) fail_msg("%s", err.message);
+    if (rb_stability_create(&p, ANALYSIS(&o), &s, &err) != RB_OK) fail_msg("%s", err.message);
     assert_int_equal(rb_stability_verdict(s), RB_UNSTABLE);
     rb_stability_destroy(s);
     o.control.sample_time = 0.0;
-    if (rb_stability_create(&p, &o, &s, &err) != RB_OK) fail_msg("%s", err.message);
+    if (rb_stability_create(&p, ANALYSIS(&o), &s, &err) != RB_OK) fail_msg("%s", err.message);
     assert_int_not_equal(rb_stability_verdict(s), RB_UNSTABLE);
     rb_stability_destroy(s);
 }
@@ -245,7 +246,7 @@ static void test_small_sample_time_tends_to_ideal(void **state)
     o.control.ppf_patch_length = 0.11;
     rb_stability *s = NULL;
     rb_error err;
-    if (rb_stability_create(&p, &o, &s, &err) != RB_OK) fail_msg("%s", err.message);
+    if (rb_stability_create(&p, ANALYSIS(&o), &s, &err) != RB_OK) fail_msg("%s", err.message);
     double complex ideal[4], dig[4];
     assert_int_equal(lowest(s, 4, ideal), 4);
     rb_stability_destroy(s);
@@ -253,7 +254,7 @@ static void test_small_sample_time_tends_to_ideal(void **state)
     const double Ts[3] = {4e-4, 2e-4, 1e-4};
     for (int i = 0; i < 3; i++) {
         o.control.sample_time = Ts[i];
-        if (rb_stability_create(&p, &o, &s, &err) != RB_OK) fail_msg("%s", err.message);
+        if (rb_stability_create(&p, ANALYSIS(&o), &s, &err) != RB_OK) fail_msg("%s", err.message);
         assert_int_equal(lowest(s, 4, dig), 4);
         e[i] = 0;
         for (int k = 0; k < 4; k++) e[i] = fmax(e[i], cabs(dig[k] - ideal[k]) / cabs(ideal[k]));
@@ -305,7 +306,7 @@ static void check_growth(rb_params *p, rb_sim_options *o, int tip, int ka, int k
 {
     rb_stability *s = NULL;
     rb_error err;
-    if (rb_stability_create(p, o, &s, &err) != RB_OK) fail_msg("%s", err.message);
+    if (rb_stability_create(p, ANALYSIS(o), &s, &err) != RB_OK) fail_msg("%s", err.message);
     const double T = o->control.sample_time, rho = spectral_radius(s, T);
     rb_stability_destroy(s);
     trace *tr = calloc(1, sizeof *tr);
@@ -404,7 +405,7 @@ static void test_open_loop_on_unit_circle(void **state)
         o.control.sample_time = 0.01;
         rb_stability *s = NULL;
         rb_error err;
-        if (rb_stability_create(&p, &o, &s, &err) != RB_OK) fail_msg("%s", err.message);
+        if (rb_stability_create(&p, ANALYSIS(&o), &s, &err) != RB_OK) fail_msg("%s", err.message);
         double worst = 0;
         int plant = 0;
         for (int k = 0; k < rb_stability_count(s); k++) {

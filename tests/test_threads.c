@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "rotbeam.h"
+#include "analysis_of.h"
 
 enum { NJOBS = 6, MAXROWS = 512 };
 
@@ -81,7 +82,7 @@ static void *work(void *arg)
         o.control.mef_g2 = 5;
         o.control.mef_g3 = 2.0 * j->variant;
         rb_stability *s = NULL;
-        j->st = rb_stability_create(&p, &o, &s, NULL);
+        j->st = rb_stability_create(&p, ANALYSIS(&o), &s, NULL);
         for (int i = 0; j->st == RB_OK && i < rb_stability_count(s) && j->n < MAXROWS; i++) {
             rb_eigenvalue ev;
             rb_stability_get(s, i, &ev);

@@ -31,6 +31,7 @@
 #include <string.h>
 
 #include "rotbeam.h"
+#include "analysis_of.h"
 
 /* ---- helpers --------------------------------------------------------------------------------- */
 
@@ -214,7 +215,7 @@ static void tune_g2(const rb_params *p, double speed, int K, double hi, rb_tune_
     rate_feedback_options(&o, p, speed);
     rb_tune *t = NULL;
     rb_error e = {RB_OK, ""};
-    ok(rb_tune_create(p, &o, &t, &e), &e);
+    ok(rb_tune_create(p, ANALYSIS(&o), &t, &e), &e);
     ok(rb_tune_add_gain(t, RB_TUNE_MEF_G2, &e), &e);
     ok(rb_tune_set_bounds(t, RB_TUNE_MEF_G2, 0.0, hi, &e), &e);
     ok(rb_tune_set_speeds(t, &speed, 1, &e), &e);
@@ -361,7 +362,7 @@ static double grid_objective(const rb_params *p, const rb_sim_options *o0, const
         o.speed = speeds[is];
         rb_stability *s = NULL;
         rb_error e = {RB_OK, ""};
-        rb_status st = rb_stability_create(p, &o, &s, &e);
+        rb_status st = rb_stability_create(p, ANALYSIS(&o), &s, &e);
         if (st == RB_ERR_SINGULAR) return -INFINITY;
         ok(st, &e);
         if (rb_stability_verdict(s) == RB_UNSTABLE) {
@@ -405,7 +406,7 @@ static void multi_gain_case(int ngains)
     static const double lo[3] = {0, 0, 0}, hi[3] = {200, 60, 20};
     rb_tune *t = NULL;
     rb_error e = {RB_OK, ""};
-    ok(rb_tune_create(&p, &o, &t, &e), &e);
+    ok(rb_tune_create(&p, ANALYSIS(&o), &t, &e), &e);
     for (int k = 0; k < ngains; k++) {
         ok(rb_tune_add_gain(t, gains[k], &e), &e);
         ok(rb_tune_set_bounds(t, gains[k], lo[k], hi[k], &e), &e);
@@ -474,12 +475,12 @@ static void test_constraint(void **state)
         rb_sim_options oo = o;
         oo.speed = 0.3;
         rb_error e = {RB_OK, ""};
-        ok(rb_stability_largest_g3(&p, &oo, 100.0, &g3lim, &e), &e);
+        ok(rb_stability_largest_g3(&p, ANALYSIS(&oo), 100.0, &g3lim, &e), &e);
     }
     for (int alg = 0; alg < 3; alg++) {
         rb_tune *t = NULL;
         rb_error e = {RB_OK, ""};
-        ok(rb_tune_create(&p, &o, &t, &e), &e);
+        ok(rb_tune_create(&p, ANALYSIS(&o), &t, &e), &e);
         ok(rb_tune_add_gain(t, RB_TUNE_MEF_G2, &e), &e);
         ok(rb_tune_add_gain(t, RB_TUNE_MEF_G3, &e), &e);
         ok(rb_tune_set_bounds(t, RB_TUNE_MEF_G2, 0, 60, &e), &e);
@@ -501,7 +502,7 @@ static void test_constraint(void **state)
             oo.control.mef_g2 = r.gains[0];
             oo.control.mef_g3 = r.gains[1];
             rb_stability *s = NULL;
-            ok(rb_stability_create(&p, &oo, &s, &e), &e);
+            ok(rb_stability_create(&p, ANALYSIS(&oo), &s, &e), &e);
             assert_int_not_equal(rb_stability_verdict(s), RB_UNSTABLE);
             rb_stability_destroy(s);
         }
@@ -526,7 +527,7 @@ static void test_api(void **state)
     o.control.ppf_enabled = 0; /* (PPF moves a node to the patch end: another mesh, another bound) */
     rb_tune *t = NULL;
     rb_error e = {RB_OK, ""};
-    ok(rb_tune_create(&p, &o, &t, &e), &e);
+    ok(rb_tune_create(&p, ANALYSIS(&o), &t, &e), &e);
     assert_int_equal(rb_tune_prepare(t, &e), RB_ERR_INVALID); /* no gain */
     assert_true(strlen(e.message) > 0);
     ok(rb_tune_add_gain(t, RB_TUNE_MEF_G3, &e), &e);
@@ -555,7 +556,7 @@ static void test_api(void **state)
     oo.speed = 0.3;
     oo.control.mef_g1 = oo.control.mef_g2 = 0;
     double g3lim;
-    ok(rb_stability_largest_g3(&p, &oo, 100.0, &g3lim, &e), &e);
+    ok(rb_stability_largest_g3(&p, ANALYSIS(&oo), 100.0, &g3lim, &e), &e);
     check_close("default g3 bound / 0.99 against the eigenvalue bisection", hi / 0.99, g3lim, 1e-4);
     /* names */
     assert_string_equal(rb_tune_gain_name(RB_TUNE_PPF_GAIN), "ppf.gain");
@@ -593,7 +594,7 @@ static void test_determinism_threads(void **state)
     double speeds[] = {0.3, 4.5};
     rb_tune *t = NULL;
     rb_error e = {RB_OK, ""};
-    ok(rb_tune_create(&p, &o, &t, &e), &e);
+    ok(rb_tune_create(&p, ANALYSIS(&o), &t, &e), &e);
     ok(rb_tune_add_gain(t, RB_TUNE_MEF_G1, &e), &e);
     ok(rb_tune_add_gain(t, RB_TUNE_MEF_G2, &e), &e);
     ok(rb_tune_add_gain(t, RB_TUNE_PPF_GAIN, &e), &e);
@@ -684,7 +685,7 @@ static double own_objective(const rb_params *p, const rb_sim_options *o0, double
     o.control.mef_g2 = g2;
     rb_stability *s = NULL;
     rb_error e = {RB_OK, ""};
-    ok(rb_stability_create(p, &o, &s, &e), &e);
+    ok(rb_stability_create(p, ANALYSIS(&o), &s, &e), &e);
     double f = INFINITY, old = INFINITY;
     for (int i = 0, taken = 0; i < rb_stability_count(s); i++) {
         rb_eigenvalue ev;
@@ -708,7 +709,7 @@ static void test_merger_objective(void **state)
     const double cut = own_cutoff(&p, &o);
     rb_tune *t = NULL;
     rb_error e = {RB_OK, ""};
-    ok(rb_tune_create(&p, &o, &t, &e), &e);
+    ok(rb_tune_create(&p, ANALYSIS(&o), &t, &e), &e);
     ok(rb_tune_add_gain(t, RB_TUNE_MEF_G1, &e), &e);
     ok(rb_tune_add_gain(t, RB_TUNE_MEF_G2, &e), &e);
     ok(rb_tune_set_speeds(t, &o.speed, 1, &e), &e);

@@ -155,6 +155,11 @@ class rb_sim_options(Struct):
                 ("control", rb_control_options), ("method", ctypes.c_int)]
 
 
+class rb_analysis_options(Struct):
+    _fields_ = [("model", ctypes.c_int), ("speed", ctypes.c_double), ("hub", ctypes.c_int),
+                ("control", rb_control_options)]
+
+
 SAMPLE_FIELDS = ("t", "tip_deflection", "tip_axial", "hub_angle", "hub_speed",
                  "hub_acceleration", "hub_torque", "root_shear", "root_moment", "energy",
                  "angular_momentum", "ppf_moment", "filter_state", "mef_torque")
@@ -254,7 +259,11 @@ _SIGNATURES = {
     "rb_sim_get_stats": (None, [vp, P(rb_sim_stats)]),
     "rb_sim_output_time": (f64, [f64, f64]),
     "rb_verdict_name": (ctypes.c_char_p, [i32]),
-    "rb_stability_create": (i32, [P(rb_params), P(rb_sim_options), P(vp), err_p]),
+    "rb_analysis_options_default": (None, [P(rb_analysis_options)]),
+    "rb_analysis_options_check": (i32, [P(rb_analysis_options), err_p]),
+    "rb_sim_options_analysis": (None, [P(rb_sim_options), P(rb_analysis_options)]),
+    "rb_model_analysis_options": (i32, [vp, P(rb_analysis_options), err_p]),
+    "rb_stability_create": (i32, [P(rb_params), P(rb_analysis_options), P(vp), err_p]),
     "rb_stability_destroy": (None, [vp]),
     "rb_stability_count": (i32, [vp]),
     "rb_stability_get": (i32, [vp, i32, P(rb_eigenvalue)]),
@@ -262,8 +271,8 @@ _SIGNATURES = {
     "rb_stability_least_damped": (i32, [vp]),
     "rb_stability_effective_inertia": (f64, [vp]),
     "rb_stability_sample_time": (f64, [vp]),
-    "rb_stability_largest_g3": (i32, [P(rb_params), P(rb_sim_options), f64, P(f64), err_p]),
-    "rb_plant_create": (i32, [P(rb_params), P(rb_sim_options), P(vp), err_p]),
+    "rb_stability_largest_g3": (i32, [P(rb_params), P(rb_analysis_options), f64, P(f64), err_p]),
+    "rb_plant_create": (i32, [P(rb_params), P(rb_analysis_options), P(vp), err_p]),
     "rb_plant_destroy": (None, [vp]),
     "rb_plant_size": (None, [vp, P(i32), P(i32), P(i32)]),
     "rb_plant_matrix": (P(f64), [vp, ctypes.c_char]),
@@ -271,9 +280,9 @@ _SIGNATURES = {
     "rb_plant_input_name": (ctypes.c_char_p, [i32]),
     "rb_plant_output_name": (ctypes.c_char_p, [i32]),
     "rb_stop_reason_name": (ctypes.c_char_p, [i32]),
-    "rb_plant_reduce": (i32, [P(rb_params), P(rb_sim_options), i32, i32, P(vp), err_p]),
+    "rb_plant_reduce": (i32, [P(rb_params), P(rb_analysis_options), i32, i32, P(vp), err_p]),
     "rb_loop_name": (ctypes.c_char_p, [i32]),
-    "rb_freqresp_create": (i32, [P(rb_params), P(rb_sim_options), i32, P(vp), err_p]),
+    "rb_freqresp_create": (i32, [P(rb_params), P(rb_analysis_options), i32, P(vp), err_p]),
     "rb_freqresp_destroy": (None, [vp]),
     "rb_freqresp_state_count": (i32, [vp]),
     "rb_freqresp_input_count": (i32, []),
@@ -286,7 +295,7 @@ _SIGNATURES = {
     "rb_tune_gain_from_name": (i32, [ctypes.c_char_p]),
     "rb_tune_objective_name": (ctypes.c_char_p, [i32]),
     "rb_tune_algorithm_name": (ctypes.c_char_p, [i32]),
-    "rb_tune_create": (i32, [P(rb_params), P(rb_sim_options), P(vp), err_p]),
+    "rb_tune_create": (i32, [P(rb_params), P(rb_analysis_options), P(vp), err_p]),
     "rb_tune_destroy": (None, [vp]),
     "rb_tune_add_gain": (i32, [vp, i32, err_p]),
     "rb_tune_set_bounds": (i32, [vp, i32, f64, f64, err_p]),

@@ -9,7 +9,7 @@ import numpy as np
 
 from . import _lib
 from ._util import Progress, choice, float_vector, integer, real
-from .errors import check, error_for
+from .errors import RangeError, check, error_for
 
 VERDICTS = ("stable", "marginal", "unstable")
 
@@ -18,7 +18,7 @@ def _model(model, what):
     from .model import Model
     if not isinstance(model, Model):
         raise TypeError(f"{what}: model must be a rotbeam.Model")
-    return model._c_params(), model._c_options()
+    return model._c_params(), model._c_analysis()
 
 
 class Stability:
@@ -86,6 +86,8 @@ def largest_g3(model, g3_max=None):
     g3, err = ctypes.c_double(), _lib.rb_error()
     check(_lib.rb_stability_largest_g3(ctypes.byref(p), ctypes.byref(o), g3_max,
                                        ctypes.byref(g3), ctypes.byref(err)), err)
+    if math.isnan(g3.value):  # the library's finding (RB_OK, NaN): kept as the exception it was
+        raise RangeError("the closed loop is unstable already with g3 = 0", RangeError.status)
     return g3.value
 
 

@@ -171,6 +171,13 @@ class Model:
             self._options = o
         return self._options
 
+    def _c_analysis(self):
+        """The rb_analysis_options of the model: the operating point and controllers that the
+        analyses take (rb_sim_options_analysis of _c_options)."""
+        a = _lib.rb_analysis_options()
+        _lib.rb_sim_options_analysis(ctypes.byref(self._c_options()), ctypes.byref(a))
+        return a
+
     @property
     def params(self):
         """The physical system as a dict (beam, hub, elements, mesh_node, damping_mass,
@@ -185,6 +192,13 @@ class Model:
         for k in ("torque_t", "torque_v"):
             d.pop(k)
         return d
+
+    @property
+    def analysis(self):
+        """What the analyses (stability, linearize, freqresp, reduce, tune) take, as a dict:
+        model, speed [rad/s], hub (0: prescribed, 1: free, as with motion.profile = torque) and
+        control (rb_model_analysis_options: no run setting enters an analysis)."""
+        return self._c_analysis().as_dict()
 
     @property
     def time_scale(self):

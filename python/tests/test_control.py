@@ -152,3 +152,21 @@ def test_tune_equals_cli(cli, tmp_path):
         return s.damping_ratio[~s.rigid & (s.frequency < (f[1] * f[2]) ** 0.5)].min()
     worst = min(judged(w) for w in (0.3, 2))
     assert worst == pytest.approx(r.objective, rel=1e-12, abs=1e-15)
+
+
+def test_analysis_takes_no_run_setting():
+    """Model.analysis is the operating point (rb_analysis_options); settings of a run change
+    neither it nor the eigenvalues; motion.profile = torque frees the hub."""
+    digital = {**PAPER, "mef.g3": 10, "control.sample_time": 0.02, "control.delay": 0.01}
+    run = {"output.duration": 1234.5, "output.step": 0.5, "solver.rtol": 1e-3,
+           "initial.tip_deflection": 0.05, "solver.method": "bdf", "motion.profile": "spinup"}
+    a, b = rotbeam.Model(digital), rotbeam.Model({**digital, **run})
+    assert a.analysis == b.analysis
+    assert a.analysis["speed"] == 0.3 and a.analysis["hub"] == 0
+    assert a.analysis["control"]["delay"] == 0.01
+    sa, sb = rotbeam.stability(a), rotbeam.stability(b)
+    assert np.array_equal(sa.re, sb.re) and np.array_equal(sa.im, sb.im)
+    free = rotbeam.Model({"mesh.elements": 6, "motion.profile": "torque"})
+    assert free.analysis["hub"] == 1
+    assert math.isfinite(rotbeam.stability(free).effective_inertia)
+    assert math.isnan(rotbeam.stability(rotbeam.Model({"mesh.elements": 6})).effective_inertia)

@@ -30,6 +30,7 @@
 #include "control/freqresp_sampled.h"
 #include "core/error.h"
 #include "fe/roundoff.h"
+#include "dynamics/analysis_options.h"
 #include "dynamics/dynamics.h"
 #include "linalg/bordered_complex.h"
 
@@ -143,24 +144,24 @@ static void output_rows(rb_freqresp *f, const double *q0, const double *w0, doub
     if (d->mef) f->E[1 * nt + f->nb] = -f->o.control.mef_g3;
 }
 
-rb_status rb_freqresp_create(const rb_params *p, const rb_sim_options *o, rb_loop loop, rb_freqresp **out,
+rb_status rb_freqresp_create(const rb_params *p, const rb_analysis_options *ao, rb_loop loop, rb_freqresp **out,
                              rb_error *err)
 {
     if (out) *out = NULL;
-    if (!p || !o || !out) return rb_error_set(err, RB_ERR_INVALID, "rb_freqresp_create: NULL argument");
+    if (!p || !ao || !out) return rb_error_set(err, RB_ERR_INVALID, "rb_freqresp_create: NULL argument");
     if (loop != RB_LOOP_OPEN && loop != RB_LOOP_CLOSED)
         return rb_error_set(err, RB_ERR_INVALID, "rb_freqresp_create: loop must be open or closed");
+    rb_sim_options so;
+    rb_status st0 = rb_analysis_sim_options(ao, &so, err);
+    if (st0 != RB_OK) return st0;
+    const rb_sim_options *o = &so;
     rb_freqresp *f = calloc(1, sizeof *f);
     if (!f) return rb_error_set(err, RB_ERR_NOMEM, "out of memory");
     f->loop = loop;
     f->p = *p;
     rb_status st = loop_options(o, loop, &f->o, err);
     if (st == RB_OK) st = rb_params_check(p, err);
-    const double lp = o->control.ppf_patch_length;
-    if (st == RB_OK && !(lp > 0 && lp < p->beam.length))
-        st = rb_error_set(err, RB_ERR_RANGE, "ppf.patch_length = %g m: accepted 0 < l_p < beam.length = %g m", lp,
-                          p->beam.length);
-    f->p.mesh_node = lp;
+    if (st == RB_OK) st = rb_fe_patch_params(p, o->control.ppf_patch_length, &f->p, err);
     if (st == RB_OK) st = rb_fe_create(&f->p, &f->fe, err);
     if (st == RB_OK) st = rb_fe_roundoff_check(&f->p, f->fe, RB_ROUNDOFF_TOL_ASSEMBLED, "the frequency response",
                                                   "the limit for analyses with the assembled matrices", err);

@@ -209,7 +209,7 @@ static rb_status sampled_options(const rb_params *p, const rb_sim_options *o, rb
     lo->tip_deflection = 0.0;
     long m;
     double delta;
-    rb_digital_delay_split(o->control.sample_time, o->control.delay, 1e-12 * o->duration, &m, &delta);
+    rb_digital_delay_split(o->control.sample_time, o->control.delay, &m, &delta);
     if (m + 1 > MAX_DELAY_SAMPLES)
         return rb_error_set(err, RB_ERR_RANGE,
                             "control.delay = %g s is %ld sample periods: the digital frequency response accepts at "
@@ -242,7 +242,7 @@ rb_status rb_sampled_fr_create(const rb_params *p, const rb_sim_options *o, rb_s
         f->T = o->control.sample_time;
         Ee[(size_t)l->d->oa * NE + 0] = -1.0; /* the inputs enter the residual with -1 (equations.c) */
         Ee[(size_t)itp * NE + 1] = -1.0;
-        st = rb_sampled_loop_build(&s, l, &lo.control, 1e-12 * o->duration, Ee, NE, err);
+        st = rb_sampled_loop_build(&s, l, &lo.control, Ee, NE, err);
         if (st == RB_OK) st = assemble(f, &s, itp, err);
     }
     rb_sampled_loop_release(&s);

@@ -6,6 +6,7 @@
 #ifndef RB_CONTROL_LINEAR_H
 #define RB_CONTROL_LINEAR_H
 
+#include "dynamics/analysis_options.h"
 #include "dynamics/dynamics.h"
 
 typedef struct rb_linear {

@@ -75,17 +75,20 @@ static void name_states(const rb_dyn *d, char (*names)[24])
     }
 }
 
-rb_status rb_plant_create(const rb_params *p, const rb_sim_options *o, rb_plant **out, rb_error *err)
+rb_status rb_plant_create(const rb_params *p, const rb_analysis_options *ao, rb_plant **out, rb_error *err)
 {
-    if (!out || !p || !o) return rb_error_set(err, RB_ERR_INVALID, "rb_plant_create: NULL argument");
+    if (!out || !p || !ao) return rb_error_set(err, RB_ERR_INVALID, "rb_plant_create: NULL argument");
     *out = NULL;
-    rb_sim_options po = *o;
+    rb_sim_options po;
+    rb_status st = rb_analysis_sim_options(ao, &po, err);
+    if (st != RB_OK) return st;
+    const rb_sim_options *o = &po;
     po.profile = RB_MOTION_TORQUE; /* the hub is free; its torque is an input */
     po.control.ppf_enabled = 0;
     po.control.mef_enabled = 0;
     const double lp = o->control.ppf_patch_length;
     rb_params pp;
-    rb_status st = rb_fe_patch_params(p, lp, &pp, err);
+    st = rb_fe_patch_params(p, lp, &pp, err);
     if (st != RB_OK) return st;
     rb_linear *l = NULL;
     st = rb_linear_create(&pp, &po, &l, err);

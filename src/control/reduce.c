@@ -83,14 +83,12 @@ static rb_status modes_of(const rb_params *p, const rb_sim_options *o, modal_bas
     po.profile = RB_MOTION_TORQUE;
     po.control.ppf_enabled = 0;
     po.control.mef_enabled = 0;
-    rb_params pp = *p;
+    rb_params pp;
     const double lp = o->control.ppf_patch_length;
-    if (!(lp > 0 && lp < p->beam.length))
-        return rb_error_set(err, RB_ERR_RANGE, "ppf.patch_length = %g m: accepted 0 < l_p < beam.length = %g m", lp,
-                            p->beam.length);
-    pp.mesh_node = lp;
+    rb_status st = rb_fe_patch_params(p, lp, &pp, err);
+    if (st != RB_OK) return st;
     rb_linear *l = NULL;
-    rb_status st = rb_linear_create(&pp, &po, &l, err);
+    st = rb_linear_create(&pp, &po, &l, err);
     if (st != RB_OK) return st;
     const int N = l->N, patch = rb_fe_node_at(l->fe, lp), itp = l->d->ov + 2 * (patch - 1) + 1;
     b->N = N;
@@ -229,13 +227,16 @@ static rb_status assemble(const modal_basis *b, int static_correction, rb_plant 
     return RB_OK;
 }
 
-rb_status rb_plant_reduce(const rb_params *p, const rb_sim_options *o, int modes, int static_correction,
+rb_status rb_plant_reduce(const rb_params *p, const rb_analysis_options *a, int modes, int static_correction,
                           rb_plant **out, rb_error *err)
 {
     if (out) *out = NULL;
-    if (!p || !o || !out) return rb_error_set(err, RB_ERR_INVALID, "rb_plant_reduce: NULL argument");
+    if (!p || !a || !out) return rb_error_set(err, RB_ERR_INVALID, "rb_plant_reduce: NULL argument");
     modal_basis b = {0};
-    rb_status st = modes_of(p, o, &b, err);
+    rb_sim_options so;
+    rb_status st = rb_analysis_sim_options(a, &so, err);
+    const rb_sim_options *o = &so;
+    if (st == RB_OK) st = modes_of(p, o, &b, err);
     if (st == RB_OK && !(modes >= 1 && modes <= b.N - 1))
         st = rb_error_set(err, RB_ERR_RANGE, "--modes %d: accepted 1 .. %d (the flexible modes of the %d-DOF model)",
                           modes, b.N - 1, b.N);

@@ -29,11 +29,11 @@ typedef struct sampled_loop {
 /**
  * The plant F, Gm, the one-period map Phi, Gam0, Gam1, the PPF filter's Phif, Gamf and the MEF
  * gains Kx, Kh, La of the digital loop of the linearisation l (made with rb_linear_create_ex,
- * sampled != 0) and the controller c, delay split with tolerance eps; with Ee (N x ne residual
+ * sampled != 0) and the controller c (delay split by rb_digital_delay_split); with Ee (N x ne residual
  * columns, row-major; NULL: none) also Gx and Game of exogenous inputs held from t_k to t_{k+1}
  * (no delay). Release s in any case.
  */
-rb_status rb_sampled_loop_build(sampled_loop *s, const rb_linear *l, const rb_control_options *c, double eps,
+rb_status rb_sampled_loop_build(sampled_loop *s, const rb_linear *l, const rb_control_options *c,
                                 const double *Ee, int ne, rb_error *err);
 void rb_sampled_loop_release(sampled_loop *s);
 

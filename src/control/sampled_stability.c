@@ -253,7 +253,7 @@ rb_status rb_sampled_closed_loop_map(const sampled_loop *s, double *Z, rb_error 
 }
 
 /* sizes, the delay split and the work arrays of the loop of l */
-static rb_status loop_init(sampled_loop *s, const rb_linear *l, const rb_control_options *c, double eps, int ne,
+static rb_status loop_init(sampled_loop *s, const rb_linear *l, const rb_control_options *c, int ne,
                            rb_error *err)
 {
     memset(s, 0, sizeof *s);
@@ -261,7 +261,7 @@ static rb_status loop_init(sampled_loop *s, const rb_linear *l, const rb_control
     s->l = l;
     s->d = l->d;
     s->T = c->sample_time;
-    rb_digital_delay_split(s->T, c->delay, eps, &s->m, &s->delta); /* m checked by the caller */
+    rb_digital_delay_split(s->T, c->delay, &s->m, &s->delta); /* m checked by the caller */
     const rb_dyn *d = l->d;
     s->N = l->N;
     s->n = 2 * s->N;
@@ -305,10 +305,10 @@ void rb_sampled_loop_release(sampled_loop *s)
     free(s->Kh);
 }
 
-rb_status rb_sampled_loop_build(sampled_loop *s, const rb_linear *l, const rb_control_options *c, double eps,
+rb_status rb_sampled_loop_build(sampled_loop *s, const rb_linear *l, const rb_control_options *c,
                                 const double *Ee, int ne, rb_error *err)
 {
-    rb_status st = loop_init(s, l, c, eps, Ee ? ne : 0, err);
+    rb_status st = loop_init(s, l, c, Ee ? ne : 0, err);
     if (st == RB_OK) st = plant_with_inputs(s, Ee, err);
     if (st == RB_OK) st = one_period(s, err);
     if (st == RB_OK && s->ne) exogenous_split(s);
@@ -372,12 +372,9 @@ rb_status rb_sampled_eigenvalues(const rb_params *p, const rb_sim_options *o, in
     *zre = *zim = NULL;
     if (!(o->control.sample_time > 0))
         return rb_error_set(err, RB_ERR_INVALID, "sampled-data analysis needs control.sample_time > 0");
-    /* an actuation within the simulation's event tolerance (1e-12 output.duration, sim.c) of a
-       sampling instant counts as at that instant */
-    const double eps = 1e-12 * o->duration;
     long m;
     double delta;
-    rb_digital_delay_split(o->control.sample_time, o->control.delay, eps, &m, &delta);
+    rb_digital_delay_split(o->control.sample_time, o->control.delay, &m, &delta);
     if (m + 1 > MAX_DELAY_SAMPLES)
         return rb_error_set(err, RB_ERR_RANGE,
                             "control.delay = %g s is %ld sample periods: the sampled-data analysis accepts at most %d",
@@ -391,7 +388,7 @@ rb_status rb_sampled_eigenvalues(const rb_params *p, const rb_sim_options *o, in
     }
     sampled_loop s;
     double *Z = NULL;
-    st = rb_sampled_loop_build(&s, l, &o->control, eps, NULL, 0, err);
+    st = rb_sampled_loop_build(&s, l, &o->control, NULL, 0, err);
     if (st == RB_OK && !(Z = calloc((size_t)s.nz * s.nz, sizeof *Z)))
         st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (sampled-data analysis, %d states)", s.nz);
     if (st == RB_OK) st = rb_sampled_closed_loop_map(&s, Z, err);

@@ -16,6 +16,7 @@
 
 #include "control/linear.h"
 #include "control/sampled.h"
+#include "dynamics/analysis_options.h"
 #include "core/error.h"
 #include "fe/assembly.h"
 
@@ -180,14 +181,18 @@ static rb_status store_eigenvalues(rb_stability *s, const double *F, int n2, dou
     return RB_OK;
 }
 
-rb_status rb_stability_create(const rb_params *p, const rb_sim_options *o, rb_stability **out, rb_error *err)
+rb_status rb_stability_create(const rb_params *p, const rb_analysis_options *a, rb_stability **out, rb_error *err)
 {
-    if (!out || !p || !o) return rb_error_set(err, RB_ERR_INVALID, "rb_stability_create: NULL argument");
+    if (!out || !p || !a) return rb_error_set(err, RB_ERR_INVALID, "rb_stability_create: NULL argument");
     *out = NULL;
+    rb_sim_options so;
+    rb_status st = rb_analysis_sim_options(a, &so, err);
+    if (st != RB_OK) return st;
+    const rb_sim_options *o = &so;
     if (o->control.sample_time > 0 && (o->control.ppf_enabled || o->control.mef_enabled))
         return stability_sampled(p, o, out, err);
     rb_linear *l = NULL;
-    rb_status st = rb_linear_create(p, o, &l, err);
+    st = rb_linear_create(p, o, &l, err);
     if (st != RB_OK) return st;
     const int N = l->N, n2 = 2 * N;
     rb_stability *s = calloc(1, sizeof *s);
@@ -294,9 +299,10 @@ static rb_status stability_sampled(const rb_params *p, const rb_sim_options *o, 
     return RB_OK;
 }
 
-static rb_status verdict_at(const rb_params *p, const rb_sim_options *o, double g3, rb_verdict *v, rb_error *err)
+static rb_status verdict_at(const rb_params *p, const rb_analysis_options *o, double g3, rb_verdict *v,
+                            rb_error *err)
 {
-    rb_sim_options oo = *o;
+    rb_analysis_options oo = *o;
     oo.control.mef_g3 = g3;
     rb_stability *s = NULL;
     rb_status st = rb_stability_create(p, &oo, &s, err);
@@ -309,7 +315,7 @@ static rb_status verdict_at(const rb_params *p, const rb_sim_options *o, double 
     return st;
 }
 
-rb_status rb_stability_largest_g3(const rb_params *p, const rb_sim_options *o, double g3_max, double *g3,
+rb_status rb_stability_largest_g3(const rb_params *p, const rb_analysis_options *o, double g3_max, double *g3,
                                   rb_error *err)
 {
     if (!p || !o || !g3) return rb_error_set(err, RB_ERR_INVALID, "rb_stability_largest_g3: NULL argument");
@@ -324,7 +330,10 @@ rb_status rb_stability_largest_g3(const rb_params *p, const rb_sim_options *o, d
     }
     st = verdict_at(p, o, 0.0, &v, err);
     if (st != RB_OK) return st;
-    if (v == RB_UNSTABLE) return rb_error_set(err, RB_ERR_RANGE, "the closed loop is unstable already with g3 = 0");
+    if (v == RB_UNSTABLE) { /* a finding, not an error: no g3 in [0, g3_max] is stable */
+        *g3 = NAN;
+        return RB_OK;
+    }
     double lo = 0.0, hi = g3_max;
     while (hi - lo > 1e-6 * hi) {
         const double mid = 0.5 * (lo + hi);
@@ -356,10 +365,13 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-rb_status rb_stability_mode_cutoff(const rb_params *p, const rb_sim_options *o, int k, double *cutoff, rb_error *err)
+rb_status rb_stability_mode_cutoff(const rb_params *p, const rb_analysis_options *o, int k, double *cutoff,
+                                   rb_error *err)
 {
     if (!p || !o || !cutoff) return rb_error_set(err, RB_ERR_INVALID, "rb_stability_mode_cutoff: NULL argument");
     if (k < 1) return rb_error_set(err, RB_ERR_RANGE, "judged modes K = %d: accepted >= 1", k);
+    rb_status st = rb_analysis_options_check(o, err);
+    if (st != RB_OK) return st;
     const int mef = o->control.mef_enabled, ppf = o->control.ppf_enabled;
     double f[RB_STABILITY_CUTOFF_MAX + 3];
     int nf = 0;
@@ -367,7 +379,7 @@ rb_status rb_stability_mode_cutoff(const rb_params *p, const rb_sim_options *o, 
     if (mef) f[nf++] = 0.0;
     if (ppf) f[nf++] = o->control.ppf_frequency;
     rb_params pp = *p;
-    rb_status st = ppf ? rb_fe_patch_params(p, o->control.ppf_patch_length, &pp, err) : RB_OK;
+    st = ppf ? rb_fe_patch_params(p, o->control.ppf_patch_length, &pp, err) : RB_OK;
     rb_modal_options mo;
     rb_modal_options_default(&mo);
     mo.hub = mef ? RB_HUB_FREE : RB_HUB_CLAMPED;

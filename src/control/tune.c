@@ -30,7 +30,7 @@
 
 struct rb_tune {
     rb_params p;
-    rb_sim_options o;
+    rb_analysis_options o;
     int ngains;
     rb_tune_gain gain[RB_TUNE_MAX_GAINS];
     double lo_set[RB_TUNE_MAX_GAINS], hi_set[RB_TUNE_MAX_GAINS]; /* NaN: default */
@@ -91,7 +91,7 @@ static nlopt_algorithm nlopt_of(rb_tune_algorithm a)
 
 /* ---- the handle ----------------------------------------------------------------------------- */
 
-rb_status rb_tune_create(const rb_params *p, const rb_sim_options *o, rb_tune **out, rb_error *err)
+rb_status rb_tune_create(const rb_params *p, const rb_analysis_options *o, rb_tune **out, rb_error *err)
 {
     if (!out) return rb_error_set(err, RB_ERR_INVALID, "tune: no place for the handle");
     *out = NULL;
@@ -100,8 +100,6 @@ rb_status rb_tune_create(const rb_params *p, const rb_sim_options *o, rb_tune **
     if (!t) return rb_error_set(err, RB_ERR_NOMEM, "out of memory (tune)");
     t->p = *p;
     t->o = *o;
-    t->o.torque_t = t->o.torque_v = NULL; /* not kept: the linearisation does not use them */
-    t->o.torque_n = 0;
     t->objective = RB_TUNE_DAMPING;
     t->modes = RB_TUNE_DEFAULT_MODES;
     t->algorithm = RB_TUNE_COBYLA;
@@ -242,7 +240,7 @@ static int tunes_mef(const rb_tune *t)
     return 0;
 }
 
-static void apply_gains(const rb_tune *t, const double *g, rb_sim_options *o)
+static void apply_gains(const rb_tune *t, const double *g, rb_analysis_options *o)
 {
     *o = t->o;
     if (tunes_mef(t)) o->control.mef_enabled = 1;
@@ -260,7 +258,7 @@ static void apply_gains(const rb_tune *t, const double *g, rb_sim_options *o)
 }
 
 /* The options' own value of gain g. */
-static double own_gain(const rb_sim_options *o, rb_tune_gain g)
+static double own_gain(const rb_analysis_options *o, rb_tune_gain g)
 {
     switch (g) {
     case RB_TUNE_MEF_G1: return o->control.mef_g1;
@@ -276,12 +274,14 @@ static double own_gain(const rb_sim_options *o, rb_tune_gain g)
 /* The effective hub inertia (Schur complement of the closed-loop mass matrix) with MEF on and g3. */
 static rb_status hub_schur(const rb_tune *t, double speed, double g3, double *out, rb_error *err)
 {
-    rb_sim_options o = t->o;
+    rb_analysis_options o = t->o;
     o.speed = speed;
     o.control.mef_enabled = 1;
     o.control.mef_g3 = g3;
+    rb_sim_options so;
     rb_linear *l = NULL;
-    rb_status st = rb_linear_create(&t->p, &o, &l, err);
+    rb_status st = rb_analysis_sim_options(&o, &so, err);
+    if (st == RB_OK) st = rb_linear_create(&t->p, &so, &l, err);
     if (st != RB_OK) return st;
     *out = l->hub_schur;
     rb_linear_destroy(l);
@@ -381,7 +381,7 @@ static rb_status judged_cutoffs(rb_tune *t, rb_error *err)
     free(t->cutoff);
     t->cutoff = malloc((size_t)t->nspeeds * sizeof *t->cutoff);
     if (!t->cutoff) return rb_error_set(err, RB_ERR_NOMEM, "out of memory");
-    rb_sim_options o;
+    rb_analysis_options o;
     apply_gains(t, t->lo, &o); /* the controllers that are on; the gains do not enter */
     for (int k = 0; k < t->nspeeds; k++) {
         o.speed = t->speeds[k];
@@ -442,10 +442,10 @@ rb_status rb_tune_start_point(const rb_tune *t, int i, double *gains)
 
 /* One speed. A singular closed-loop mass matrix (RB_ERR_SINGULAR) is an unstable point, not an error;
    any other failure is an error. */
-static rb_status eval_speed(const rb_tune *t, const rb_sim_options *og, double speed, double cutoff,
+static rb_status eval_speed(const rb_tune *t, const rb_analysis_options *og, double speed, double cutoff,
                             rb_tune_speed_eval *se, rb_error *err)
 {
-    rb_sim_options o = *og;
+    rb_analysis_options o = *og;
     o.speed = speed;
     memset(se, 0, sizeof *se);
     se->speed = speed;
@@ -495,7 +495,7 @@ static rb_status eval_speed(const rb_tune *t, const rb_sim_options *og, double s
 static rb_status evaluate(const rb_tune *t, const double *gains, rb_tune_eval *ev, rb_tune_speed_eval *per,
                           rb_error *err)
 {
-    rb_sim_options o;
+    rb_analysis_options o;
     apply_gains(t, gains, &o);
     ev->objective = INFINITY;
     ev->constraint = -INFINITY;
@@ -760,7 +760,7 @@ rb_status rb_tune_edge(const rb_tune *t, const double *gains, double *separation
 {
     if (!t || !gains || !separation) return rb_error_set(err, RB_ERR_INVALID, "rb_tune_edge: NULL argument");
     if (!t->prepared) return rb_error_set(err, RB_ERR_INVALID, "tune: edge before rb_tune_prepare");
-    rb_sim_options o;
+    rb_analysis_options o;
     apply_gains(t, gains, &o);
     *separation = INFINITY;
     if (speed) *speed = NAN;

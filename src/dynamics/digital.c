@@ -63,8 +63,9 @@ void rb_digital_filter_step(const double Phi[4], const double Gam[2], double xf[
     xf[1] = x1;
 }
 
-void rb_digital_delay_split(double T, double delay, double eps, long *m, double *delta)
+void rb_digital_delay_split(double T, double delay, long *m, double *delta)
 {
+    const double eps = RB_DELAY_ROUND_TOL * T;
     long k = (long)floor(delay / T);
     double r = delay - (double)k * T;
     if (r <= eps) {

@@ -101,10 +101,11 @@ void rb_ppf_discretise(double wf, double xi, double h, double Phi[4], double Gam
 void rb_digital_filter_step(const double Phi[4], const double Gam[2], double xf[2], double y);
 /**
  * The delay of the actuation after its sample in whole periods and the rest: delay = m T + delta,
- * 0 <= delta < T; a rest within eps of 0 or of T counts as a whole period (an actuation within
- * the event tolerance eps of a sampling instant is at that instant).
+ * 0 <= delta < T; a rest within RB_DELAY_ROUND_TOL T of 0 or of T counts as a whole period (an
+ * actuation that close to a sampling instant is at that instant, just after the measurement).
+ * The simulation and the sampled-data analyses use this one rule; it depends on T alone.
  */
-void rb_digital_delay_split(double T, double delay, double eps, long *m, double *delta);
+void rb_digital_delay_split(double T, double delay, long *m, double *delta);
 /* initial_state.c */
 /** q0, w0 (static pluck at the initial speed, steady stretch, at rest relative to the hub)
     and consistent accelerations a0. */

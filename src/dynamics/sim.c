@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "fe/roundoff.h"
 #include "model/scales.h"
+#include "dynamics/analysis_options.h"
 #include "dynamics/dynamics.h"
 #include "dynamics/integrator.h"
 
@@ -82,21 +83,8 @@ rb_status rb_sim_options_check(const rb_sim_options *o, rb_error *err)
         return rb_error_set(err, RB_ERR_RANGE, "output.step = %g: accepted 0 < step <= duration (s)", o->step);
     if (o->duration / o->step > 1e8)
         return rb_error_set(err, RB_ERR_RANGE, "output.step = %g: more than 1e8 output rows", o->step);
-    const rb_control_options *c = &o->control;
-    if (!(c->ppf_gain >= 0) || !isfinite(c->ppf_gain))
-        return rb_error_set(err, RB_ERR_RANGE, "ppf.gain = %g: accepted finite >= 0", c->ppf_gain);
-    if (!(c->ppf_damping >= 0) || !isfinite(c->ppf_damping))
-        return rb_error_set(err, RB_ERR_RANGE, "ppf.damping = %g: accepted finite >= 0", c->ppf_damping);
-    if (!(c->ppf_frequency > 0) || !isfinite(c->ppf_frequency))
-        return rb_error_set(err, RB_ERR_RANGE, "ppf.frequency = %g: accepted > 0 (rad/s)", c->ppf_frequency);
-    if (!isfinite(c->mef_g1) || !isfinite(c->mef_g2) || !isfinite(c->mef_g3))
-        return rb_error_set(err, RB_ERR_RANGE, "mef gains must be finite");
-    if (!(c->sample_time >= 0) || !isfinite(c->sample_time))
-        return rb_error_set(err, RB_ERR_RANGE, "control.sample_time = %g: accepted >= 0 (s)", c->sample_time);
-    if (!(c->delay >= 0) || !isfinite(c->delay))
-        return rb_error_set(err, RB_ERR_RANGE, "control.delay = %g: accepted >= 0 (s)", c->delay);
-    if (c->delay > 0 && c->sample_time == 0)
-        return rb_error_set(err, RB_ERR_INVALID, "control.delay needs a digital controller (control.sample_time > 0)");
+    rb_status st = rb_control_options_check(&o->control, err);
+    if (st != RB_OK) return st;
     if (o->torque_t) {
         if (o->torque_n < 2 || !o->torque_v)
             return rb_error_set(err, RB_ERR_INVALID, "torque table: at least 2 rows needed");
@@ -229,6 +217,18 @@ const char *rb_stop_reason_name(rb_stop_reason r)
     return "unknown";
 }
 
+/* The actuation delay of a digital controller by the rule of the sampled-data analyses
+   (rb_digital_delay_split, RB_DELAY_ROUND_TOL): a delay that close to whole periods is those
+   periods; kept as given where the event tolerance eps of the run already makes it so. */
+static double actuation_delay(const rb_control_options *c, double eps)
+{
+    long m;
+    double rest;
+    rb_digital_delay_split(c->sample_time, c->delay, &m, &rest);
+    const double whole = (double)m * c->sample_time;
+    return rest == 0.0 && fabs(c->delay - whole) > eps ? whole : c->delay;
+}
+
 typedef struct actuation {
     double t, tau, moment;
 } actuation;
@@ -271,6 +271,7 @@ rb_status rb_sim_run(rb_sim *s, rb_sample_fn sample, void *user, rb_progress_fn 
     if (st != RB_OK) goto done;
     double Phi[4] = {0}, Gam[2] = {0}, xf[2] = {0, 0};
     if (d->sampled) rb_ppf_discretise(c->ppf_frequency, c->ppf_damping, c->sample_time, Phi, Gam);
+    const double delay = d->sampled ? actuation_delay(c, 1e-12 * s->o.duration) : 0.0;
 
     rb_sample row;
     make_sample(d, 0.0, q0, w0, a0, r, &row);
@@ -297,10 +298,10 @@ rb_status rb_sim_run(rb_sim *s, rb_sample_fn sample, void *user, rb_progress_fn 
         /* sampling first: the measurement sees the state, the accelerations and the held inputs
            just before any update at this instant (the sampled-data analysis assumes the same) */
         if (ts <= te + eps) { /* sampling: measure with the state and accelerations now */
-            actuation act = {ts + c->delay, d->mef ? rb_dyn_mef_law(d, t, q, w, a) : 0.0, d->G * xf[0]};
+            actuation act = {ts + delay, d->mef ? rb_dyn_mef_law(d, t, q, w, a) : 0.0, d->G * xf[0]};
             rb_digital_filter_step(Phi, Gam, xf, d->ppf ? q[d->itp] : 0.0);
             ksample++;
-            if (c->delay <= eps) {
+            if (delay <= eps) {
                 d->held_tau = act.tau;
                 d->held_moment = act.moment;
                 jumped = 1;

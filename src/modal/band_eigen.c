@@ -134,7 +134,7 @@ done:
  * and Y^T M Y. Every step is O(n p) for p trial vectors, so the cost grows linearly with the
  * number of elements (LAPACK's band tridiagonalisation inside dsbgvx is O(n^2)). The Ritz
  * values come out with errors relative to themselves, not to the largest eigenvalue.
- * Returns RB_ERR_RANGE when K is not positive definite (the caller falls back to dsbgvx).
+ * Returns RB_EIGEN_INDEFINITE when K is not positive definite (the caller falls back to dsbgvx).
  */
 static rb_status subspace_lowest(const rb_band *K, const rb_band *M, int count, double *lambda,
                                  double *vecs_out, rb_subspace *warm, rb_error *err)
@@ -154,7 +154,7 @@ static rb_status subspace_lowest(const rb_band *K, const rb_band *M, int count, 
         goto done;
     }
     if (LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'U', n, kd, C->ab, kd + 1) != 0) {
-        st = RB_ERR_RANGE; /* not positive definite: no message, the caller falls back */
+        st = RB_EIGEN_INDEFINITE; /* not positive definite: no message, the caller falls back */
         goto done;
     }
     if (reuse) /* warm start: the Ritz vectors of the previous solve (e.g. the previous speed) */
@@ -256,7 +256,7 @@ rb_status rb_band_eigen_lowest(const rb_band *K, const rb_band *M, int count, do
                                 count, n, why, RB_DENSE_EIGEN_MAX_ORDER);
         }
     }
-    if (st != RB_ERR_RANGE) return st; /* done, or a real failure */
+    if (st != RB_EIGEN_INDEFINITE) return st; /* done, or a real failure */
     st = RB_OK; /* K indefinite: band reduction (dsbgvx) and refinement */
     rb_band *ab = rb_band_clone(K), *bb = rb_band_clone(M);
     double *w = malloc((size_t)n * sizeof *w);

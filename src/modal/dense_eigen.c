@@ -68,7 +68,7 @@ rb_status rb_dense_eigen_lowest(const rb_band *K, const rb_band *M, int count, d
     /* inverted problem: mu ascending <=> lambda descending */
     lapack_int info = dense_solve(M, K, a, b, w);
     if (info > n) {
-        st = RB_ERR_RANGE; /* K not positive definite: no message, the caller falls back */
+        st = RB_EIGEN_INDEFINITE; /* K not positive definite: no message, the caller falls back */
         goto done;
     }
     if (info != 0) {

@@ -23,13 +23,17 @@ void rb_subspace_free(rb_subspace *w);
 rb_status rb_band_eigen_lowest(const rb_band *K, const rb_band *M, int count, double *lambda,
                                double *vecs, rb_subspace *warm, rb_error *err);
 
+/** Internal signal, never returned by a public function: K is not positive definite, the caller
+    falls back to the band reduction (not an error, and not one of the public rb_status codes). */
+#define RB_EIGEN_INDEFINITE ((rb_status)1)
+
 /** Largest order of the dense eigensolver (two n x n matrices: 64 MB at 2000). */
 #define RB_DENSE_EIGEN_MAX_ORDER 2000
 
 /**
  * Lowest `count` eigenpairs of K phi = lambda M phi by dense LAPACK (dense_eigen.c), for
- * requests too large for subspace iteration. RB_ERR_RANGE without a message when K is not
- * positive definite. vecs as for rb_band_eigen_lowest (may be NULL).
+ * requests too large for subspace iteration. RB_EIGEN_INDEFINITE without a message when K is
+ * not positive definite. vecs as for rb_band_eigen_lowest (may be NULL).
  */
 rb_status rb_dense_eigen_lowest(const rb_band *K, const rb_band *M, int count, double *lambda,
                                 double *vecs, rb_error *err);

@@ -996,3 +996,12 @@ rb_status rb_model_sim_options(const rb_model *m, rb_sim_options *out, rb_error 
 {
     return one_line(err, sim_options(m, out, err));
 }
+
+rb_status rb_model_analysis_options(const rb_model *m, rb_analysis_options *out, rb_error *err)
+{
+    if (!m || !out) return rb_error_set(err, RB_ERR_INVALID, "rb_model_analysis_options: NULL argument");
+    rb_sim_options o;
+    rb_status st = rb_model_sim_options(m, &o, err);
+    if (st == RB_OK) rb_sim_options_analysis(&o, out);
+    return st;
+}

@@ -12,6 +12,14 @@
 #include "rotbeam.h"
 #include "study/paper_internal.h"
 
+/* The operating point and controllers of a case (what its analyses take). */
+static rb_analysis_options point_of(const rb_paper_case *c)
+{
+    rb_analysis_options a;
+    rb_sim_options_analysis(&c->options, &a);
+    return a;
+}
+
 /* The least damped of the `modes` lowest modes: the non-rigid eigenvalues below the cut-off of
    the open loop's `modes` lowest (rb_stability_mode_cutoff; the measure of rb_tune). */
 static rb_status lowest_damping(const rb_paper *s, const rb_stability *st, int modes, rb_paper_case *c,
@@ -19,7 +27,8 @@ static rb_status lowest_damping(const rb_paper *s, const rb_stability *st, int m
 {
     double cutoff = 0.0;
     c->zeta_lowest = c->zeta_lowest_frequency = NAN;
-    rb_status r = rb_stability_mode_cutoff(&s->p, &c->options, modes, &cutoff, err);
+    const rb_analysis_options a = point_of(c);
+    rb_status r = rb_stability_mode_cutoff(&s->p, &a, modes, &cutoff, err);
     const int k = r == RB_OK ? rb_stability_least_damped_below(st, cutoff) : -1;
     rb_eigenvalue ev;
     if (k >= 0 && (r = rb_stability_get(st, k, &ev)) == RB_OK) {
@@ -33,7 +42,8 @@ static rb_status lowest_damping(const rb_paper *s, const rb_stability *st, int m
 static rb_status analyse(const rb_paper *s, rb_paper_case *c, rb_error *err)
 {
     rb_stability *st = NULL;
-    rb_status r = rb_stability_create(&s->p, &c->options, &st, err);
+    const rb_analysis_options a = point_of(c);
+    rb_status r = rb_stability_create(&s->p, &a, &st, err);
     int k;
     if (r != RB_OK)
         return r;
@@ -60,20 +70,18 @@ static rb_status add_case_2b(rb_paper *s, int is, rb_error *err)
 {
     rb_paper_speed_result *r = &s->sr[is];
     rb_paper_case *c2 = &s->slot[is][RB_PAPER_CASE_2].c, *cb = &s->slot[is][RB_PAPER_CASE_2B].c;
-    rb_status st = rb_stability_largest_g3(&s->p, &c2->options, s->o.speeds[is].g3, &r->g3_largest, err);
-    if (st == RB_OK && r->g3_largest > 0) {
+    const rb_analysis_options a = point_of(c2);
+    rb_status st = rb_stability_largest_g3(&s->p, &a, s->o.speeds[is].g3, &r->g3_largest, err);
+    if (st != RB_OK)
+        return st; /* a real failure */
+    if (r->g3_largest > 0) {
         rb_paper_case_options(s, is, RB_PAPER_CASE_2B, s->o.g3_margin * r->g3_largest, &cb->options);
         cb->used = 1;
         return analyse(s, cb, err);
     }
-    if (st == RB_OK) /* no g3 > 0 found: no case 2b */
-        return RB_OK;
-    r->g3_largest = NAN;
-    if (st != RB_ERR_RANGE)
-        return st; /* a real failure */
-    r->g3_unstable_at_zero = 1; /* unstable already at g3 = 0: no case 2b */
-    rb_error_clear(err);
-    return RB_OK;
+    if (isnan(r->g3_largest)) /* unstable already at g3 = 0: no case 2b */
+        r->g3_unstable_at_zero = 1;
+    return RB_OK; /* no g3 > 0 found: no case 2b */
 }
 
 rb_status rb_paper_analyse_speed(rb_paper *s, int is, rb_error *err)
@@ -100,7 +108,8 @@ static rb_status tune_setup(const rb_paper *s, int is, rb_tune **t, rb_error *er
 {
     static const rb_tune_gain gains[3] = {RB_TUNE_MEF_G1, RB_TUNE_MEF_G2, RB_TUNE_MEF_G3};
     const rb_paper_options *o = &s->o;
-    rb_status st = rb_tune_create(&s->p, &s->slot[is][RB_PAPER_CASE_2].c.options, t, err);
+    const rb_analysis_options a = point_of(&s->slot[is][RB_PAPER_CASE_2].c);
+    rb_status st = rb_tune_create(&s->p, &a, t, err);
     for (int k = 0; k < 3 && st == RB_OK; k++)
         st = rb_tune_add_gain(*t, gains[k], err);
     if (st == RB_OK)
