@@ -17,3 +17,7 @@ add_dependencies(bench_sweep rotbeam_cli)
 # bench_sim times the CLI process against the library (issue 10: CLI overhead).
 target_compile_definitions(bench_sim PRIVATE ROTBEAM_CLI="$<TARGET_FILE:rotbeam_cli>")
 add_dependencies(bench_sim rotbeam_cli)
+# bench_arkode (issue 10): SUNDIALS ARKODE's ESDIRK methods against Radau on rotbeam's own residual
+# (internal headers from src/, the static library's internal functions).
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS arkode nvecserial sunmatrixband sunlinsolband)
+target_link_libraries(bench_arkode PRIVATE SUNDIALS::arkode SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband)
