@@ -53,6 +53,15 @@
    smaller one */
 static long step_budget = 30000;
 
+/* the process's CPU time: the runs are single-threaded (1 BLAS thread), and on the shared machine
+   wall times of the same run varied 3x with the load; CPU time is what the ratios use */
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 static double now(void)
 {
     struct timespec ts;
@@ -107,7 +116,8 @@ static double max_diff(const series *a, const series *b)
 
 /* one measured run of any integrator */
 typedef struct point {
-    double tol, wall, err;
+    double tol, wall, err; /* wall: CPU time of the run [s] (see cpu_now) */
+    double real;           /* its wall-clock time [s] */
     long steps, rhs, setups, newton, fails;
 } point;
 
@@ -130,9 +140,10 @@ static int rotbeam_run(int n, rb_solver_method m, double rtol, double atol, seri
         return 1;
     }
     sr->n = 0;
-    const double t0 = now();
+    const double t0 = now(), c0 = cpu_now();
     const rb_status rs = rb_sim_run(s, record, sr, NULL, NULL, &err);
-    pt->wall = now() - t0;
+    pt->wall = cpu_now() - c0;
+    pt->real = now() - t0;
     rb_sim_stats st;
     rb_sim_get_stats(s, &st);
     rb_sim_destroy(s);
@@ -680,7 +691,7 @@ static int ark_run(problem *pb, const ark_cfg *c, double rtol, double atol, seri
 {
     ark_objects a;
     char msg[256] = "set-up failed";
-    const double t0 = now();
+    const double t0 = now(), c0 = cpu_now();
     int fail = ark_setup(pb, c, rtol, atol, &a, msg);
     const int tip = c->band2n ? 2 * pb->d->band_of[pb->d->ov + pb->d->nv - 2] : pb->d->ov + pb->d->nv - 2;
     sr->n = 0;
@@ -699,7 +710,8 @@ static int ark_run(problem *pb, const ark_cfg *c, double rtol, double atol, seri
         }
         if (!fail) sr->tip[sr->n++] = N_VGetArrayPointer(a.y)[tip];
     }
-    pt->wall = now() - t0;
+    pt->wall = cpu_now() - c0;
+    pt->real = now() - t0;
     long nfe = 0, nfi = 0, nni = 0, ncf = 0, netf = 0;
     pt->tol = rtol;
     ARKStepGetNumSteps(a.mem, &pt->steps);
@@ -759,14 +771,14 @@ static double cost_at(const curve *c, double e, int what)
 
 static void print_point(const char *name, const point *p)
 {
-    printf("  %-7s %8.1e %9.4f %8ld %9ld %8ld %8ld %6ld %11.2e\n", name, p->tol, p->wall, p->steps, p->rhs, p->setups,
-           p->newton, p->fails, p->err);
+    printf("  %-8s %8.1e %9.4f %9.4f %8ld %9ld %8ld %8ld %6ld %11.2e\n", name, p->tol, p->wall, p->real, p->steps, p->rhs,
+           p->setups, p->newton, p->fails, p->err);
 }
 
 static void print_header(void)
 {
-    printf("  %-7s %8s %9s %8s %9s %8s %8s %6s %11s\n", "method", "rtol", "wall_s", "steps", "rhs", "lsetups",
-           "newton", "fails", "tip_err_m");
+    printf("  %-8s %8s %9s %9s %8s %9s %8s %8s %6s %11s\n", "method", "rtol", "cpu_s", "wall_s", "steps", "rhs",
+           "lsetups", "newton", "fails", "tip_err_m");
 }
 
 static double grid_tol(int i, int quick)
@@ -916,7 +928,7 @@ static ark_cfg search(problem *pb, const curve *radau, const series *ref, int qu
 static void equal_accuracy(const curve *radau, const curve *const *others, int no)
 {
     printf("  at equal accuracy (each Radau point; the others log-log interpolated on their runs):\n");
-    printf("  %11s %9s %7s", "radau_err", "radau_s", "steps");
+    printf("  %11s %9s %7s", "radau_err", "radau_cpu", "steps");
     for (int k = 0; k < no; k++) printf(" | %-9.9s %8s %7s", others[k]->name, "x_radau", "steps");
     printf("\n");
     for (int i = 0; i < radau->n; i++) {
@@ -946,12 +958,12 @@ static void at_default_tolerances(int n, const series *ref, const curve *const *
     point p;
     if (rotbeam_run(n, RB_METHOD_RADAU, RB_DEFAULT_RTOL, RB_DEFAULT_ATOL, &sr, &p)) return;
     p.err = max_diff(&sr, ref);
-    printf("  the library's default tolerances (rtol %g, atol %g): Radau %.4f s, %ld steps, error %.2e m;\n", RB_DEFAULT_RTOL,
+    printf("  the library's default tolerances (rtol %g, atol %g): Radau %.4f s CPU, %ld steps, error %.2e m;\n", RB_DEFAULT_RTOL,
            RB_DEFAULT_ATOL, p.wall, p.steps, p.err);
     for (int k = 0; k < na; k++) {
         const double w = cost_at(arks[k], p.err, 0);
         if (isfinite(w))
-            printf("    %-9s at that accuracy %.4f s = %.2fx Radau's time (%s)\n", arks[k]->name, w, w / p.wall,
+            printf("    %-9s at that accuracy %.4f s CPU = %.2fx Radau's time (%s)\n", arks[k]->name, w, w / p.wall,
                    w < p.wall ? "ARKODE FASTER" : "Radau faster");
         else printf("    %-9s: that accuracy is outside its runs\n", arks[k]->name);
     }
