@@ -572,6 +572,8 @@ typedef struct ark_cfg {
 } ark_cfg;
 
 static const ark_cfg ARK_DEFAULT = {ARKODE_ARK548L2SA_DIRK_8_4_5, 0, 0, 20, 3, 0.1, 0, 0, ARK_INTERP_HERMITE, 0, 0, 51, 0};
+/* what the full run's search found on 2026-12-16 (bench/README.md); --quick uses it without searching */
+static const ark_cfg ARK_TUNED = {ARKODE_ESDIRK547L2SA_7_4_5, 3, 0, 1, 4, 0.01, 0, 1, ARK_INTERP_HERMITE, 1, 0, 1, 0};
 
 static const struct {
     int id;
@@ -813,24 +815,36 @@ static void measure_rotbeam(int n, rb_solver_method m, int quick, int reps, cons
     }
 }
 
+/* ARKODE's cfg on the grid, each point the fastest of reps (runs over 0.3 s CPU once); tighter
+   tolerances are left out after two failures in a row or a run over 2 s CPU (> 30x Radau's) */
 static void measure_ark(problem *pb, const ark_cfg *cfg, int quick, int reps, const series *ref, curve *c, int print)
 {
     series sr;
+    int failures = 0;
     c->n = 0;
     for (int i = 0; i < grid_n(quick); i++) {
         const double tol = grid_tol(i, quick);
         point *p = &c->pt[c->n], best = {0};
         best.wall = INFINITY;
         int fail = 0;
-        for (int r = 0; r < reps && !fail; r++) {
+        for (int r = 0; r < reps && !fail && (r == 0 || best.wall < 0.3); r++) {
             fail = ark_run(pb, cfg, tol, tol * 1e-3, &sr, p);
             if (!fail && p->wall < best.wall) best = *p;
+        }
+        failures = fail ? failures + 1 : 0;
+        if (failures >= 2) {
+            if (print) printf("    (%s: tighter tolerances left out after two failures)\n", c->name);
+            break;
         }
         if (fail) continue;
         *p = best;
         p->err = max_diff(&sr, ref);
         if (print) print_point(c->name, p);
         c->n++;
+        if (p->wall > 2.0) {
+            if (print) printf("    (%s: tighter tolerances left out: this run took %.1f s CPU)\n", c->name, p->wall);
+            break;
+        }
     }
 }
 
@@ -1000,14 +1014,14 @@ static void case_n(int n, int quick, int reps, int do_search)
     measure_rotbeam(n, RB_METHOD_RADAU, quick, reps, &ref, &radau, 0);
     static ark_cfg best;
     if (do_search) best = search(pb, &radau, &ref, quick);
-    else if (n == 16 && quick) best = ARK_DEFAULT; /* quick: no search (see the note printed) */
+    else if (n == 16 && quick) best = ARK_TUNED; /* quick: no search */
     char desc[200];
     printf("\n3. n = %d, work-precision, each point the fastest of %d runs; error = max |tip error| over 0..20 s\n", n,
            reps);
     cfg_describe(&ARK_DEFAULT, desc, sizeof desc);
     printf("   ark_dflt: %s (ARKODE's defaults)\n", desc);
     cfg_describe(&best, desc, sizeof desc);
-    printf("   ark_best: %s\n", desc);
+    printf("   ark_best: %s%s\n", desc, do_search || !quick ? "" : " (the full run's search result, not searched here)");
     print_header();
     measure_rotbeam(n, RB_METHOD_RADAU, quick, reps, &ref, &radau, 1);
     measure_rotbeam(n, RB_METHOD_BDF, quick, reps, &ref, &bdf, 1);
