@@ -461,6 +461,64 @@ static void test_agrees_with_bdf_everywhere(void **state)
     }
 }
 
+/* the error control on problems other than the benchmark: a plucked beam under ideal PPF
+   (simplified model, prescribed speed) and a torque-driven free hub from rest (full model). The
+   error estimate is held to rtol' = 0.1 rtol^(2/3) (radau.c); the global error of the tip and of
+   the hub speed (a velocity: the error test covers the low modes' velocities) against a run at
+   rtol 1e-12 must stay within a small multiple of rtol' times the motion at every tolerance
+   (measured 3-5x for the tip), and fall with it. */
+static void test_error_control_reliability(void **state)
+{
+    (void)state;
+    rb_params p;
+    rb_params_default(&p);
+    p.elements = 6;
+    for (int c = 0; c < 2; c++) {
+        rb_sim_options o;
+        rb_sim_options_default(&o);
+        o.duration = 2.0;
+        o.step = 0.01;
+        if (c == 0) {
+            o.model = RB_MODEL_SIMPLIFIED, o.speed = 3.0, o.tip_deflection = 0.01;
+            o.control.ppf_enabled = 1;
+        } else {
+            o.model = RB_MODEL_FULL, o.profile = RB_MOTION_TORQUE, o.speed = 0.0, o.torque = 1.0;
+        }
+        trace ref = {0};
+        o.rtol = 1e-12;
+        o.atol = 1e-15;
+        run_ok(&p, &o, &ref);
+        double tip = 0.0, hub = 0.0, last = INFINITY;
+        for (int i = 0; i < ref.n; i++) {
+            tip = fmax(tip, fabs(ref.s[i].tip_deflection));
+            hub = fmax(hub, fabs(ref.s[i].hub_speed));
+        }
+        for (int k = 0; k < 3; k++) {
+            trace tr = {0};
+            o.rtol = pow(10.0, -5 - 2 * k);
+            o.atol = 1e-3 * o.rtol;
+            run_ok(&p, &o, &tr);
+            assert_int_equal(tr.n, ref.n);
+            double et = 0.0, eh = 0.0;
+            for (int i = 0; i < tr.n; i++) {
+                et = fmax(et, fabs(tr.s[i].tip_deflection - ref.s[i].tip_deflection));
+                eh = fmax(eh, fabs(tr.s[i].hub_speed - ref.s[i].hub_speed));
+            }
+            const double r1 = 0.1 * pow(o.rtol, 2.0 / 3.0);
+            print_message("%s rtol %.0e: tip error %.2e m = %.1f rtol' max|tip|, hub speed error %.2e rad/s = %.1f "
+                          "rtol' max|speed|\n",
+                          c ? "torque, free hub" : "pluck, ideal PPF", o.rtol, et, et / (r1 * tip), eh,
+                          hub > 0 ? eh / (r1 * hub) : 0.0);
+            assert_true(et <= 20.0 * r1 * tip);
+            assert_true(eh <= 20.0 * r1 * hub);
+            assert_true(et < 0.5 * last);
+            last = et;
+            free(tr.s);
+        }
+        free(ref.s);
+    }
+}
+
 /* ---- bad input and stop reasons ------------------------------------------------------------ */
 
 static int stop_at_half(void *user, const rb_sample *s)
@@ -556,6 +614,7 @@ int main(void)
         cmocka_unit_test(test_free_hub_conservation),
         cmocka_unit_test(test_agrees_with_bdf_kane),
         cmocka_unit_test(test_agrees_with_bdf_everywhere),
+        cmocka_unit_test(test_error_control_reliability),
         cmocka_unit_test(test_bad_input_and_stop_reasons),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

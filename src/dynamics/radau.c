@@ -25,11 +25,13 @@
  * Step control: h_new = h / max(1/8, min(5, err^(1/4) / fac)) with the Newton-dependent safety
  * factor fac, and the predictive (Gustafsson) controller after accepted steps. The Jacobian and
  * the factorizations are kept while Newton converges fast and the step ratio stays in [1, 1.2].
- * The error test covers the coordinates q and the hub speed (velocities are scaled with
- * atol / T_beam, T_beam = sqrt(rho A L^4 / EI)), not the beam velocities (as on the BDF path):
- * point loads (the pluck, the piezo moment at l_p) put velocity into the highest finite-element
- * modes with negligible displacements; testing those velocities would force Radau to resolve
- * frequencies of 1e5 rad/s (an ideal PPF run: 2000x the steps).
+ * The error test covers the coordinates q and the velocities through a low-pass filter:
+ * e_w -> c^2 (A + c B + c^2 M)^-1 M e_w with the fixed shift c = OMEGA_CUT / T_beam,
+ * T_beam = sqrt(rho A L^4 / EI) (velocities scaled with atol / T_beam): a mode of frequency
+ * omega keeps the weight c^2 / (c^2 + omega^2), so the low modes' velocities count as in RADAU5
+ * while the finite-element modes far above c, which point loads (the pluck, the piezo moment
+ * at l_p) give large velocities but negligible displacements, do not control the step (tested
+ * unfiltered they forced Radau to resolve 1e5 rad/s: 50-2000x the steps).
  * Newton's test covers q with a prescribed hub, all of y with a free hub, and there 100x tighter
  * (newton_norm, NEWTON_FREE_HUB: round-off on fine meshes, angular momentum drift).
  * Continuous output: the collocation polynomial through (t_n, y_n), (t_n + c_i h, y_n + Z_i).
@@ -57,6 +59,9 @@ enum { NIT_MAX = 7 };
 #define SAFE 0.9
 #define FAC_GROW 8.0   /* h grows by at most this factor per step */
 #define FAC_SHRINK 5.0 /* and shrinks by at most this one */
+/* cut-off of the velocity filter in the error test, in units of 1 / T_beam: the second
+   clamped-free bending frequency of the uniform non-rotating beam, (beta_2 L)^2 = 4.6941^2 */
+#define OMEGA_CUT 22.03
 
 struct rb_radau {
     const rb_dyn *d;
@@ -70,6 +75,9 @@ struct rb_radau {
     double *bq, *bw, *bt; /* band-order work */
     double complex *zw;
     rb_bordered *A, *B, *M, *S;
+    rb_bordered *F;  /* A + c B + c^2 M at the filter's shift c, factored (error test) */
+    double cfilt;    /* c; 0 when F could not be factored (then q only) */
+    double cut;      /* OMEGA_CUT / T_beam */
     rb_zbordered *Sz;
     double hfact; /* h of the current factorization (0: none) */
     int jac_fresh, first, last_rejected, have_prev;
@@ -106,6 +114,8 @@ static void jacobian(rb_radau *r)
     rb_dyn_partials(r->d, r->t, r->y, r->y + N, r->yp + N, 0.0, 1.0, 0.0, r->B);
     rb_dyn_partials(r->d, r->t, r->y, r->y + N, r->yp + N, 0.0, 0.0, 1.0, r->M);
     r->jevals++;
+    rb_bordered_combine(r->F, r->cut, r->A, r->B, r->M);
+    r->cfilt = rb_bordered_factor(r->F) == 0 ? r->cut : 0.0;
     r->jac_fresh = 1;
     r->hfact = 0.0;
 }
@@ -152,14 +162,26 @@ static double wrms_n(const rb_radau *r, const double *x, int n)
 
 static double wrms(const rb_radau *r, const double *x) { return wrms_n(r, x, r->n2); }
 
-/* the norm of the error test: q and the hub speed */
-static double error_norm(const rb_radau *r, const double *e)
+/* the norm of the error test: q, and the velocities filtered by c^2 (A + c B + c^2 M)^-1 M
+   (the velocity part of c (J0 + c M0)^-1 M0 applied to [0; e_w], RADAU5's filter at the fixed
+   shift c): weight c^2 / (c^2 + omega^2) on a mode of frequency omega. e is not modified. */
+static double error_norm(rb_radau *r, const double *e)
 {
+    const rb_dyn *d = r->d;
     const int N = r->N;
-    const double q = wrms_n(r, e, N);
-    if (!r->d->has_hub) return q;
-    const double hs = e[N + r->d->oa] / r->scal[N + r->d->oa];
-    return sqrt((q * q * N + hs * hs) / (N + 1));
+    double s = 0.0;
+    for (int i = 0; i < N; i++) s += (e[i] / r->scal[i]) * (e[i] / r->scal[i]);
+    if (r->cfilt == 0.0) return sqrt(s / N);
+    rb_dyn_to_band(d, e + N, r->bq);
+    rb_bordered_matvec(r->M, r->bq, r->bw);
+    rb_bordered_solve(r->F, r->bw);
+    rb_dyn_from_band(d, r->bw, r->bt);
+    const double c2 = r->cfilt * r->cfilt;
+    for (int i = 0; i < N; i++) {
+        const double v = c2 * r->bt[i] / r->scal[N + i];
+        s += v * v;
+    }
+    return sqrt(s / (2 * N));
 }
 
 /* ---- dense output ----------------------------------------------------------------------- */
@@ -297,7 +319,7 @@ static void newton_increment(rb_radau *r)
    with a free hub all of y, which the angular momentum needs (NEWTON_FREE_HUB) */
 static double newton_norm(const rb_radau *r, const double *x)
 {
-    return r->d->has_hub ? wrms(r, x) : error_norm(r, x);
+    return r->d->has_hub ? wrms(r, x) : wrms_n(r, x, r->N);
 }
 
 /* simplified Newton on the stage system; 0 converged (iterations in *nit), -1 failed */
@@ -477,6 +499,7 @@ void rb_radau_destroy(rb_radau *r)
     rb_bordered_destroy(r->B);
     rb_bordered_destroy(r->M);
     rb_bordered_destroy(r->S);
+    rb_bordered_destroy(r->F);
     rb_zbordered_destroy(r->Sz);
     free(r);
 }
@@ -501,7 +524,8 @@ static int allocate(rb_radau *r)
     r->M = rb_bordered_create(d->nb, d->kd, d->has_hub);
     r->S = rb_bordered_create(d->nb, d->kd, d->has_hub);
     r->Sz = rb_zbordered_create(d->nb, d->kd, d->has_hub);
-    return r->zw && r->A && r->B && r->M && r->S && r->Sz ? 0 : -1;
+    r->F = rb_bordered_create(d->nb, d->kd, d->has_hub);
+    return r->zw && r->A && r->B && r->M && r->S && r->Sz && r->F ? 0 : -1;
 }
 
 rb_status rb_radau_create(const rb_dyn *d, const double *q0, const double *w0, const double *a0, rb_radau **out,
@@ -534,6 +558,7 @@ rb_status rb_radau_create(const rb_dyn *d, const double *q0, const double *w0, c
     const rb_fe *fe = d->fe;
     const double Tb = sqrt(fe->rhoA * pow(fe->L, 4) / fe->EI);
     for (int i = 0; i < 2 * N; i++) r->atol[i] = i < N ? aq : aq / Tb;
+    r->cut = OMEGA_CUT / Tb;
     r->fnewt = fmax(10.0 * DBL_EPSILON / r->rtol, fmin(0.03, sqrt(r->rtol)));
     if (d->has_hub) r->fnewt = fmax(10.0 * DBL_EPSILON / r->rtol, NEWTON_FREE_HUB * r->fnewt);
     r->h = 1e-6 * fmin(1.0, o->duration);
