@@ -206,13 +206,13 @@ static int work_precision(int n, const char *python, const char *script, int qui
     printf("\n2. n = %d, work-precision: max |tip error| over 0..20 s (every 0.1 s) against SciPy Radau at\n"
            "   rtol 1e-8, atol 1e-11 (its own time %.2f s)\n",
            n, wref);
-    point rad[17], bdf[7], sci[10];
+    point rad[33], bdf[7], sci[10];
     int nr = 0, nb = 0, ns = 0;
     const rb_params p = kane(n);
-    /* radau on a half-decade grid (equal accuracy within a factor 3 in tolerance), each run the
-       fastest of 3 (the machine may be shared; the runs are deterministic) */
-    for (int i = 0; i < 17; i++) {
-        const double tol = pow(10.0, -3 - 0.5 * i);
+    /* radau on a quarter-decade grid (equal accuracy within a factor 1.8 in tolerance, about 10 %
+       in steps), each run the fastest of 3 (the machine may be shared; the runs are deterministic) */
+    for (int i = 0; i < 33; i++) {
+        const double tol = pow(10.0, -3 - 0.25 * i);
         const rb_sim_options o = kane_options(RB_METHOD_RADAU, tol, tol * 1e-3);
         series sr;
         rb_sim_stats st;
