@@ -11,6 +11,7 @@
 #include "atomic_file.h"
 #include "cli.h"
 #include "cmdline.h"
+#include "job.h"
 #include "model_args.h"
 #include "outputs.h"
 #include "plot_bode.h"
@@ -86,70 +87,77 @@ typedef struct freqresp_args {
     plot_format plot_format;
 } freqresp_args;
 
-/* "A:B:N" (linear or log) or a list; 0, or -1 with the reason */
-static int parse_freqs(const char *text, int logspace, double **out, int *n, char *why, size_t whysz)
+/* "A:B:N" (text, c1 and c2 at its colons): N points from A to B, evenly or log-spaced; 0, or -1 with the reason */
+static int parse_range(const char *text, const char *c1, const char *c2, int logspace, double **out, int *n,
+                       char *why, size_t whysz)
 {
-    *out = NULL;
-    *n = 0;
-    const char *c1 = strchr(text, ':');
-    if (c1) {
-        const char *c2 = strchr(c1 + 1, ':');
-        char a[64], b[64];
-        int count;
-        if (!c2 || strchr(c2 + 1, ':') || (size_t)(c1 - text) >= sizeof a || (size_t)(c2 - c1 - 1) >= sizeof b) {
-            snprintf(why, whysz, "expected A:B:N");
-            return -1;
-        }
-        memcpy(a, text, (size_t)(c1 - text));
-        a[c1 - text] = '\0';
-        memcpy(b, c1 + 1, (size_t)(c2 - c1 - 1));
-        b[c2 - c1 - 1] = '\0';
-        double A, B;
-        if (args_parse_double(a, &A) != 0 || args_parse_double(b, &B) != 0 ||
-            args_parse_int(c2 + 1, 2, MAX_FREQS, &count) != 0) {
-            snprintf(why, whysz, "expected A:B:N with numbers A < B and an integer N from 2 to %d", MAX_FREQS);
-            return -1;
-        }
-        if (!(A >= 0) || !(B > A) || (logspace && !(A > 0))) {
-            snprintf(why, whysz, "A:B:N needs %s < B", logspace ? "0 < A (with --log)" : "0 <= A");
-            return -1;
-        }
-        double *w = malloc((size_t)count * sizeof *w);
-        if (!w) {
-            snprintf(why, whysz, "out of memory");
-            return -1;
-        }
-        for (int k = 0; k < count; k++) {
-            const double t = (double)k / (count - 1);
-            w[k] = logspace ? A * pow(B / A, t) : A + (B - A) * t;
-        }
-        w[count - 1] = B;
-        *out = w;
-        *n = count;
-        return 0;
+    char a[64], b[64];
+    int count;
+    double A, B;
+    if (strchr(c2 + 1, ':') || (size_t)(c1 - text) >= sizeof a || (size_t)(c2 - c1 - 1) >= sizeof b) {
+        snprintf(why, whysz, "expected A:B:N");
+        return -1;
     }
+    memcpy(a, text, (size_t)(c1 - text));
+    a[c1 - text] = '\0';
+    memcpy(b, c1 + 1, (size_t)(c2 - c1 - 1));
+    b[c2 - c1 - 1] = '\0';
+    if (args_parse_double(a, &A) != 0 || args_parse_double(b, &B) != 0 ||
+        args_parse_int(c2 + 1, 2, MAX_FREQS, &count) != 0) {
+        snprintf(why, whysz, "expected A:B:N with numbers A < B and an integer N from 2 to %d", MAX_FREQS);
+        return -1;
+    }
+    if (!(A >= 0) || !(B > A) || (logspace && !(A > 0))) {
+        snprintf(why, whysz, "A:B:N needs %s < B", logspace ? "0 < A (with --log)" : "0 <= A");
+        return -1;
+    }
+    double *w = malloc((size_t)count * sizeof *w);
+    if (!w) {
+        snprintf(why, whysz, "out of memory");
+        return -1;
+    }
+    for (int k = 0; k < count; k++) {
+        const double t = (double)k / (count - 1);
+        w[k] = logspace ? A * pow(B / A, t) : A + (B - A) * t;
+    }
+    w[count - 1] = B;
+    *out = w;
+    *n = count;
+    return 0;
+}
+
+/* The list item p[0..len-1] as the frequency after the m in w; 0, or -1 with the reason */
+static int list_item(const char *p, size_t len, const double *w, int m, double *x, char *why, size_t whysz)
+{
+    char item[64];
+    if (len == 0 || len >= sizeof item) {
+        snprintf(why, whysz, "an empty or overlong item in the list");
+        return -1;
+    }
+    memcpy(item, p, len);
+    item[len] = '\0';
+    if (args_parse_double(item, x) != 0 || *x < 0) {
+        snprintf(why, whysz, "'%s' is not a frequency >= 0", item);
+        return -1;
+    }
+    if (m > 0 && !(*x > w[m - 1])) {
+        snprintf(why, whysz, "the list must increase strictly (%s after %g)", item, w[m - 1]);
+        return -1;
+    }
+    return 0;
+}
+
+/* "w1,w2,...": strictly increasing frequencies >= 0; 0, or -1 with the reason */
+static int parse_list(const char *text, double **out, int *n, char *why, size_t whysz)
+{
     int cap = 16, m = 0;
     double *w = malloc((size_t)cap * sizeof *w);
     const char *p = text;
     while (w) {
         const char *e = strchr(p, ',');
-        size_t len = e ? (size_t)(e - p) : strlen(p);
-        char item[64];
         double x;
-        if (len == 0 || len >= sizeof item) {
-            snprintf(why, whysz, "an empty or overlong item in the list");
+        if (list_item(p, e ? (size_t)(e - p) : strlen(p), w, m, &x, why, whysz) != 0)
             break;
-        }
-        memcpy(item, p, len);
-        item[len] = '\0';
-        if (args_parse_double(item, &x) != 0 || x < 0) {
-            snprintf(why, whysz, "'%s' is not a frequency >= 0", item);
-            break;
-        }
-        if (m > 0 && !(x > w[m - 1])) {
-            snprintf(why, whysz, "the list must increase strictly (%s after %g)", item, w[m - 1]);
-            break;
-        }
         if (m == cap) {
             double *g = m < MAX_FREQS ? realloc(w, (size_t)(cap *= 2) * sizeof *w) : NULL;
             if (!g) {
@@ -169,6 +177,21 @@ static int parse_freqs(const char *text, int logspace, double **out, int *n, cha
     if (!w) snprintf(why, whysz, "out of memory");
     free(w);
     return -1;
+}
+
+/* "A:B:N" (linear or log) or a list; 0, or -1 with the reason */
+static int parse_freqs(const char *text, int logspace, double **out, int *n, char *why, size_t whysz)
+{
+    *out = NULL;
+    *n = 0;
+    const char *c1 = strchr(text, ':');
+    if (!c1) return parse_list(text, out, n, why, whysz);
+    const char *c2 = strchr(c1 + 1, ':');
+    if (!c2) {
+        snprintf(why, whysz, "expected A:B:N");
+        return -1;
+    }
+    return parse_range(text, c1, c2, logspace, out, n, why, whysz);
 }
 
 /* a comma-separated list of names into indices (each once); 0, or -1 with the bad name in why */
@@ -294,110 +317,79 @@ static int build_table(const freqresp_args *a, const double *mag, const double *
     return 0;
 }
 
-/* An output that is the model file, one of its tables (before the work: file and plot NULL), or
-   the other output: reported, non-zero. */
-static int refuse_outputs(const freqresp_args *a, const atomic_file *file, const atomic_file *plot, const rb_model *m)
+/* The Bode plot of the response into plot. 0, or an exit status (reported). */
+static int draw(const freqresp_args *a, const model_args *m, const double *mag, const double *ph, atomic_file *plot)
 {
-    const char *out = a->output && strcmp(a->output, "-") != 0 ? a->output : NULL;
-    if (!file && !plot && (outputs_refuse_model_inputs("freqresp", "-o", out, a->cmd.model_path, m) ||
-                           outputs_refuse_model_inputs("freqresp", "--plot", a->plot, a->cmd.model_path, m)))
-        return 1;
-    if (file && plot && atomic_file_same(file, plot))
-        return cli_usage_error("freqresp", "--plot '%s' is the file of -o '%s': each output needs its own file",
-                               a->plot, a->output);
+    char title[200], why[512];
+    snprintf(title, sizeof title, "Frequency response, %s loop: %s model, %d elements, hub speed %g rad/s",
+             rb_loop_name(a->loop), model_args_type_name(m->options.model), m->params.elements, m->options.speed);
+    if (plot_bode(plot, a->w, a->nw, mag, ph, a->from, a->nfrom, a->to, a->nto, a->log, title, why, sizeof why) != 0)
+        return cli_fail("%s", why);
     return 0;
 }
 
-static int compute_and_write(freqresp_args *a)
+/* The response at every frequency, written to the table (and the plot). 0, or an exit status
+   (reported); *undetermined: the values at 0 rad/s the DC limit leaves open. */
+static int compute_and_write(const freqresp_args *a, const model_args *m, atomic_file *file, atomic_file *plot,
+                             int *undetermined)
 {
-    model_args m;
     rb_freqresp *f = NULL;
     rb_error err = {RB_OK, ""};
-    atomic_file *file = NULL, *plot = NULL;
     fr_table t = {0};
     char why[512];
-    int rc = CLI_EXIT_FAILURE, undetermined = 0;
+    int rc = CLI_EXIT_FAILURE;
     rb_status st;
-
-    if (a->plot && plot_check_driver(a->plot_format, why, sizeof why) != 0) return cli_fail("%s", why);
-    st = model_args_load(&m, a->cmd.model_path, a->cmd.sets.item, a->cmd.sets.n, &err);
-    if (st != RB_OK) return cli_fail_lib(st, &err);
-    if (refuse_outputs(a, NULL, NULL, m.model) != 0) {
-        model_args_release(&m);
-        return CLI_EXIT_USAGE;
-    }
     const size_t nv = (size_t)a->nw * 8;
     double *mag = malloc(nv * sizeof *mag), *ph = malloc(nv * sizeof *ph);
-    if (!mag || !ph) {
+
+    if (!mag || !ph)
         cli_fail("out of memory (%d frequencies)", a->nw);
-        goto done;
-    }
-    if ((st = rb_freqresp_create(&m.params, &m.options, a->loop, &f, &err)) != RB_OK ||
-        (st = rb_freqresp_eval(f, a->nw, a->w, NULL, NULL, mag, ph, &undetermined, &err)) != RB_OK) {
+    else if ((st = rb_freqresp_create(&m->params, &m->options, a->loop, &f, &err)) != RB_OK ||
+             (st = rb_freqresp_eval(f, a->nw, a->w, NULL, NULL, mag, ph, undetermined, &err)) != RB_OK)
         cli_fail_lib(st, &err);
-        goto done;
-    }
-    if (build_table(a, mag, ph, &t) != 0) {
+    else if (build_table(a, mag, ph, &t) != 0)
         cli_fail("out of memory");
-        goto done;
-    }
-    if (a->output && strcmp(a->output, "-") != 0 && !(file = atomic_file_open(a->output, why, sizeof why))) {
-        cli_fail("%s", why);
-        goto done;
-    }
-    if (a->plot && !(plot = atomic_file_open(a->plot, why, sizeof why))) {
-        cli_fail("%s", why);
-        goto done;
-    }
-    if (refuse_outputs(a, file, plot, m.model) != 0) {
-        rc = CLI_EXIT_USAGE;
-        goto done;
-    }
-    const table_column cols[6] = {{"frequency_rad_s", .num = t.w}, {"input", .text = t.in},
-                                  {"output", .text = t.out},       {"magnitude", .num = t.mag},
-                                  {"magnitude_db", .num = t.db},   {"phase_deg", .num = t.ph}};
-    if (file ? table_write(file, cols, 6, t.rows, why, sizeof why) != 0
-             : (table_write_csv(stdout, cols, 6, t.rows) != 0 && snprintf(why, sizeof why, "cannot write to standard output"))) {
-        cli_fail("%s", why);
-        goto done;
-    }
-    if (plot) {
-        char title[200];
-        snprintf(title, sizeof title, "Frequency response, %s loop: %s model, %d elements, hub speed %g rad/s",
-                 rb_loop_name(a->loop), model_args_type_name(m.options.model), m.params.elements, m.options.speed);
-        if (plot_bode(plot, a->w, a->nw, mag, ph, a->from, a->nfrom, a->to, a->nto, a->log, title, why,
-                      sizeof why) != 0) {
+    else {
+        const table_column cols[6] = {{"frequency_rad_s", .num = t.w}, {"input", .text = t.in},
+                                      {"output", .text = t.out},       {"magnitude", .num = t.mag},
+                                      {"magnitude_db", .num = t.db},   {"phase_deg", .num = t.ph}};
+        if (table_write(file, cols, 6, t.rows, why, sizeof why) != 0)
             cli_fail("%s", why);
-            goto done;
-        }
+        else
+            rc = plot ? draw(a, m, mag, ph, plot) : 0;
     }
-    if (cli_commit(&plot) == 0 && cli_commit(&file) == 0 && (file || cli_flush_stdout() == 0)) rc = CLI_EXIT_OK;
-    if (rc == CLI_EXIT_OK && undetermined > 0)
-        fprintf(stderr,
-                "rotbeam: note: %d value(s) at 0 rad/s are not determined by the DC limit of the free hub "
-                "(written as nan)\n",
-                undetermined);
-done:
-    atomic_file_abort(plot);
-    atomic_file_abort(file);
     table_free(&t);
     free(mag);
     free(ph);
     rb_freqresp_destroy(f);
-    model_args_release(&m);
     return rc;
 }
 
-static int run(int argc, char **argv)
+/* The model, the outputs (checked before the work), the work, the commit. */
+static int execute(freqresp_args *a)
 {
-    freqresp_args a;
-    int rc;
+    atomic_file *file = NULL, *plot = NULL;
+    char why[512];
+    int rc, undetermined = 0;
+    job j;
 
-    memset(&a, 0, sizeof a);
-    rc = parse(argc, argv, &a);
-    if (rc < 0) rc = validate(&a);
-    if (rc < 0) rc = compute_and_write(&a);
-    free(a.w);
-    cmdline_free(&a.cmd);
-    return rc;
+    if (a->plot && plot_check_driver(a->plot_format, why, sizeof why) != 0) return cli_fail("%s", why);
+    if ((rc = job_start(&j, "freqresp", &a->cmd, 1)) < 0 &&
+        (file = job_open(&j, "-o", a->output ? a->output : "-", NULL, &rc)) &&
+        (!a->plot || (plot = job_open(&j, "--plot", a->plot, NULL, &rc))) &&
+        (rc = compute_and_write(a, &j.m, file, plot, &undetermined)) == 0 && (rc = job_commit(&j)) == 0 &&
+        undetermined > 0)
+        fprintf(stderr,
+                "rotbeam: note: %d value(s) at 0 rad/s are not determined by the DC limit of the free hub "
+                "(written as nan)\n",
+                undetermined);
+    return job_end(&j, rc);
 }
+
+static void release(freqresp_args *a)
+{
+    free(a->w);
+    cmdline_free(&a->cmd);
+}
+
+CMDLINE_RUN_STEPS(freqresp_args, cmdline_no_init, parse, validate, execute, release)

@@ -18,6 +18,7 @@
 #include "csv.h"
 #include "dirs.h"
 #include "model_args.h"
+#include "plant_out.h"
 #include "table_out.h"
 
 static const char usage[] =
@@ -65,8 +66,6 @@ static int run(int argc, char **argv);
 const cli_command cli_cmd_linearize = {
     "linearize", run, "open-loop state-space model (A, B, C, D) about the steady spin, CSV", usage};
 
-#define N_FILES 5
-static const char *const file_names[N_FILES] = {"A.csv", "B.csv", "C.csv", "D.csv", "plant.txt"};
 
 typedef struct linearize_args {
     cmdline cmd; /* the model file and the --set list */
@@ -99,33 +98,7 @@ static int validate(const linearize_args *a)
     return -1;
 }
 
-/* ---- the output directory ------------------------------------------------------------------- */
-
-static char *join(const char *dir, const char *name)
-{
-    size_t nd = strlen(dir), nn = strlen(name);
-    int slash = nd > 0 && dir[nd - 1] == '/';
-    char *s = malloc(nd + nn + 2);
-    if (s)
-        snprintf(s, nd + nn + 2, "%s%s%s", dir, slash ? "" : "/", name);
-    return s;
-}
-
-/* ---- the files ------------------------------------------------------------------------------ */
-
-/* One matrix, row-major rows x cols, as plain CSV. A failed write shows in ferror(out). */
-static void write_matrix(FILE *out, const double *a, int rows, int cols)
-{
-    char buf[CSV_DOUBLE_SIZE];
-    for (int i = 0; i < rows; i++) {
-        for (int j = 0; j < cols; j++) {
-            if (j > 0)
-                putc(',', out);
-            fputs(csv_double(buf, a[(size_t)i * cols + j] + 0.0), out);
-        }
-        putc('\n', out);
-    }
-}
+/* ---- the description ------------------------------------------------------------------------ */
 
 /* Units and meanings of the inputs and outputs, by the library's names. */
 typedef struct signal_info {
@@ -175,13 +148,9 @@ static const char *profile_note(const rb_sim_options *o)
     }
 }
 
-static void write_description(FILE *out, const model_args *m, const rb_plant *pl)
+/* What the files hold. */
+static void describe_files(FILE *out, int nx, int nu, int ny)
 {
-    const rb_params *p = &m->params;
-    const rb_sim_options *o = &m->options;
-    int nx, nu, ny;
-
-    rb_plant_size(pl, &nx, &nu, &ny);
     fprintf(out,
             "rotbeam %s linearize: the open-loop plant, linearised about the steady spin\n"
             "\n"
@@ -195,6 +164,13 @@ static void write_description(FILE *out, const model_args *m, const rb_plant *pl
             "  D.csv  %d x %d\n"
             "\n",
             rb_version(), nx, nx, nx, nu, ny, nx, ny, nu);
+}
+
+/* The operating point and the physical system. */
+static void describe_operating_point(FILE *out, const model_args *m)
+{
+    const rb_params *p = &m->params;
+    const rb_sim_options *o = &m->options;
 
     fprintf(out, "Operating point\n");
     fprintf(out, "  hub speed   %g rad/s (motion.speed)%s, steady spin: straight beam%s\n",
@@ -222,13 +198,17 @@ static void write_description(FILE *out, const model_args *m, const rb_plant *pl
     fprintf(out, "  damping     C = a M + b K with a = %g 1/s, b = %g s\n",
             p->damping_mass, p->damping_stiffness);
     fputc('\n', out);
+}
 
+/* The states, by index, name and unit. */
+static void describe_states(FILE *out, const model_args *m, const rb_plant *pl, int nx)
+{
     fprintf(out,
             "States x (nx = %d): the deviation from the steady spin, the generalized\n"
             "coordinates q, then their rates. v_k, theta_k: transverse deflection and slope at\n"
             "node k (node 0, the root, is clamped; node %d is the tip); u_k: axial\n"
             "displacement; alpha: hub angle; eta: PPF filter state (when present)\n",
-            nx, p->elements);
+            nx, m->params.elements);
     fprintf(out, "  %5s  %-16s %s\n", "index", "name", "unit");
     for (int i = 0; i < nx; i++) {
         const char *name = rb_plant_state_name(pl, i);
@@ -237,20 +217,26 @@ static void write_description(FILE *out, const model_args *m, const rb_plant *pl
         fprintf(out, "  %5d  %-16s %s\n", i + 1, name ? name : "?", unit);
     }
     fputc('\n', out);
+}
 
-    for (int part = 0; part < 2; part++) {
-        int n = part == 0 ? nu : ny;
-        fprintf(out, "%s (%s = %d)\n", part == 0 ? "Inputs u" : "Outputs y",
-                part == 0 ? "nu" : "ny", n);
-        fprintf(out, "  %5s  %-16s %-5s %s\n", "index", "name", "unit", "meaning");
-        for (int i = 0; i < n; i++) {
-            const char *name = part == 0 ? rb_plant_input_name(i) : rb_plant_output_name(i);
-            const signal_info *s = signal_of(name);
-            fprintf(out, "  %5d  %-16s %-5s %s\n", i + 1, name ? name : "?", s ? s->unit : "",
-                    s ? s->meaning : "");
-        }
-        fputc('\n', out);
+/* The inputs (part 0) or outputs (part 1), by index, name, unit and meaning. */
+static void describe_signals(FILE *out, int part, int n)
+{
+    fprintf(out, "%s (%s = %d)\n", part == 0 ? "Inputs u" : "Outputs y",
+            part == 0 ? "nu" : "ny", n);
+    fprintf(out, "  %5s  %-16s %-5s %s\n", "index", "name", "unit", "meaning");
+    for (int i = 0; i < n; i++) {
+        const char *name = part == 0 ? rb_plant_input_name(i) : rb_plant_output_name(i);
+        const signal_info *s = signal_of(name);
+        fprintf(out, "  %5d  %-16s %-5s %s\n", i + 1, name ? name : "?", s ? s->unit : "",
+                s ? s->meaning : "");
     }
+    fputc('\n', out);
+}
+
+/* How to read the files into Octave/MATLAB and Python. */
+static void describe_use(FILE *out)
+{
     fprintf(out, "Indices count from 1 (Octave/MATLAB rows and columns); in Python subtract 1.\n"
                  "\n"
                  "Octave / MATLAB (run in this directory)\n"
@@ -265,105 +251,42 @@ static void write_description(FILE *out, const model_args *m, const rb_plant *pl
                  "  sys = control.ss(A, B, C, D)\n");
 }
 
-/*
- * Writes the five files into a->dir (made if missing). Each is written to a temporary name and
- * renamed when complete; when any fails, the files and directories of this run are removed.
- */
-static int write_files(const linearize_args *a, const model_args *m, const rb_plant *pl)
+static void write_description(FILE *out, const model_args *m, const rb_plant *pl)
 {
-    atomic_file *f[N_FILES] = {0};
-    char *path[N_FILES] = {0};
-    outputs outs;
-    made_dirs made = {NULL, 0};
-    char why[512];
-    int nx, nu, ny, rc = CLI_EXIT_FAILURE, k;
+    int nx, nu, ny;
 
-    outputs_init(&outs, "linearize");
-    outputs_input(&outs, "the model file", a->cmd.model_path);
-    outputs_input_tables(&outs, m->model);
     rb_plant_size(pl, &nx, &nu, &ny);
-    if (make_dirs(a->dir, &made, why, sizeof why) != 0) {
-        cli_fail("%s", why);
-        goto done;
-    }
-    for (k = 0; k < N_FILES; k++) {
-        if (!(path[k] = join(a->dir, file_names[k]))) {
-            cli_fail("out of memory");
-            goto done;
-        }
-        if (!(f[k] = outputs_open(&outs, "--dir", path[k], NULL, &rc))) {
-            rc = CLI_EXIT_FAILURE;
-            goto done;
-        }
-    }
-    write_matrix(atomic_file_stream(f[0]), rb_plant_matrix(pl, 'A'), nx, nx);
-    write_matrix(atomic_file_stream(f[1]), rb_plant_matrix(pl, 'B'), nx, nu);
-    write_matrix(atomic_file_stream(f[2]), rb_plant_matrix(pl, 'C'), ny, nx);
-    write_matrix(atomic_file_stream(f[3]), rb_plant_matrix(pl, 'D'), ny, nu);
-    write_description(atomic_file_stream(f[4]), m, pl);
-    /* Everything is written: now the files appear, all or none (a write error shows in the
-     * commit). */
-    rc = outputs_commit(&outs) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAILURE;
-
-done:
-    outputs_abort(&outs);
-    for (k = 0; k < N_FILES; k++)
-        free(path[k]);
-    release_dirs(&made, rc != CLI_EXIT_OK);
-    return rc;
+    describe_files(out, nx, nu, ny);
+    describe_operating_point(out, m);
+    describe_states(out, m, pl, nx);
+    describe_signals(out, 0, nu);
+    describe_signals(out, 1, ny);
+    describe_use(out);
 }
 
-/* -o FILE.mat: the matrices and the names in one MAT file, appearing only when complete */
-static int write_mat(const char *path, const rb_plant *pl)
-{
-    int nx, nu, ny, rc = CLI_EXIT_FAILURE;
-    char why[512];
-    rb_plant_size(pl, &nx, &nu, &ny);
-    const char **sn = malloc((size_t)nx * sizeof *sn), *in[8], *on[8];
-    atomic_file *f = NULL;
-    if (!sn || nu > 8 || ny > 8) {
-        free(sn);
-        return cli_fail("out of memory");
-    }
-    for (int i = 0; i < nx; i++) sn[i] = rb_plant_state_name(pl, i);
-    for (int i = 0; i < nu; i++) in[i] = rb_plant_input_name(i);
-    for (int i = 0; i < ny; i++) on[i] = rb_plant_output_name(i);
-    const mat_var v[7] = {
-        {"A", nx, nx, rb_plant_matrix(pl, 'A'), NULL}, {"B", nx, nu, rb_plant_matrix(pl, 'B'), NULL},
-        {"C", ny, nx, rb_plant_matrix(pl, 'C'), NULL}, {"D", ny, nu, rb_plant_matrix(pl, 'D'), NULL},
-        {"state_names", nx, 1, NULL, sn},            {"input_names", nu, 1, NULL, in},
-        {"output_names", ny, 1, NULL, on},
-    };
-    if (!(f = atomic_file_open(path, why, sizeof why)))
-        cli_fail("%s", why);
-    else if (mat_write(atomic_file_temp_path(f), v, 7, why, sizeof why) != 0)
-        cli_fail("%s", why);
-    else if (cli_commit(&f) == 0)
-        rc = CLI_EXIT_OK;
-    atomic_file_abort(f);
-    free(sn);
-    return rc;
-}
-
+/* The model, the outputs (the directory made, every file checked before the work), the plant,
+   the commit: the files appear all together or none. */
 static int linearize(const linearize_args *a)
 {
-    model_args m;
     rb_plant *pl = NULL;
     rb_error err = {RB_OK, ""};
     rb_status st;
+    plant_out po;
     int rc;
+    job j;
 
-    /* The model and the linearisation first: when they fail, nothing is created. */
-    st = model_args_load(&m, a->cmd.model_path, a->cmd.sets.item, a->cmd.sets.n, &err);
-    if (st != RB_OK)
-        return cli_fail_lib(st, &err);
-    if ((st = rb_plant_create(&m.params, &m.options, &pl, &err)) != RB_OK)
-        rc = cli_fail_lib(st, &err);
-    else
-        rc = table_is_mat(a->dir) ? write_mat(a->dir, pl) : write_files(a, &m, pl);
+    if ((rc = job_start(&j, "linearize", &a->cmd, 1)) < 0 &&
+        (rc = plant_out_open(&po, &j, "-o", a->dir, "plant.txt")) < 0) {
+        if ((st = rb_plant_create(&j.m.params, &j.m.options, &pl, &err)) != RB_OK)
+            rc = cli_fail_lib(st, &err);
+        else if ((rc = plant_out_write(&po, pl)) == 0) {
+            if (!po.mat)
+                write_description(atomic_file_stream(po.file[4]), &j.m, pl);
+            rc = job_commit(&j);
+        }
+    }
     rb_plant_destroy(pl);
-    model_args_release(&m);
-    return rc;
+    return job_end(&j, rc);
 }
 
 static void release(linearize_args *a) { cmdline_free(&a->cmd); }

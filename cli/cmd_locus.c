@@ -12,6 +12,7 @@
 #include "atomic_file.h"
 #include "cli.h"
 #include "cmdline.h"
+#include "job.h"
 #include "model_args.h"
 #include "outputs.h"
 #include "plot_locus.h"
@@ -102,26 +103,9 @@ static int validate(locus_args *a)
 static rb_status setup(void *user, double value, rb_params *p, rb_sim_options *o, rb_error *err)
 {
     const locus_args *a = user;
-    const char **sets = malloc((size_t)(a->cmd.sets.n + 1) * sizeof *sets);
     char assignment[200];
-    if (!sets) {
-        err->status = RB_ERR_NOMEM;
-        snprintf(err->message, sizeof err->message, "out of memory");
-        return RB_ERR_NOMEM;
-    }
-    for (int k = 0; k < a->cmd.sets.n; k++) sets[k] = a->cmd.sets.item[k];
     snprintf(assignment, sizeof assignment, "%s=%.17g", a->key, value);
-    sets[a->cmd.sets.n] = assignment;
-    model_args m;
-    rb_status st = model_args_load(&m, a->cmd.model_path, sets, a->cmd.sets.n + 1, err);
-    free(sets);
-    if (st != RB_OK) return st;
-    *p = m.params;
-    *o = m.options;
-    o->torque_t = o->torque_v = NULL; /* the table belongs to m; a linearisation does not use it */
-    o->torque_n = 0;
-    model_args_release(&m);
-    return RB_OK;
+    return job_params_with(&a->cmd, assignment, p, o, err);
 }
 
 static int write_table(const locus_args *a, const rb_locus *l, atomic_file *file)
@@ -152,8 +136,7 @@ static int write_table(const locus_args *a, const rb_locus *l, atomic_file *file
     char why[512];
     int rc = 0;
     if (!ok) rc = cli_fail("out of memory");
-    else if (file ? table_write(file, cols, 8, rows, why, sizeof why) != 0
-                  : table_write_csv(stdout, cols, 8, rows) != 0 && snprintf(why, sizeof why, "cannot write to standard output"))
+    else if (table_write(file, cols, 8, rows, why, sizeof why) != 0)
         rc = cli_fail("%s", why);
     for (int c = 0; c < 8; c++) free(col[c]);
     (void)a;
@@ -187,69 +170,65 @@ static void print_crossing(FILE *msg, const locus_args *a, const rb_locus *l, in
                 re, im);
 }
 
-static int compute(locus_args *a)
+/* The locus, written to the table and the plot (either may be NULL), the crossings reported.
+   0, or an exit status (reported). */
+static int compute_and_write(locus_args *a, atomic_file *file, atomic_file *plot, FILE *msg)
 {
     rb_error err = {RB_OK, ""};
     rb_locus *l = NULL;
-    atomic_file *file = NULL, *plot = NULL;
-    char why[512];
+    char why[512], title[200];
     int rc = CLI_EXIT_FAILURE;
-    if (a->plot && plot_check_driver(a->plot_format, why, sizeof why) != 0) return cli_fail("%s", why);
-    const int to_stdout = a->output && strcmp(a->output, "-") == 0;
-    if (outputs_refuse_model_inputs("locus", "-o", to_stdout ? NULL : a->output, a->cmd.model_path, NULL) ||
-        outputs_refuse_model_inputs("locus", "--plot", a->plot, a->cmd.model_path, NULL))
-        return CLI_EXIT_USAGE;
     rb_status st = rb_locus_compute(setup, a, a->values, a->n, a->modes, &l, &err);
     if (st != RB_OK) return cli_fail_lib(st, &err);
-    if (a->output && !to_stdout && !(file = atomic_file_open(a->output, why, sizeof why))) {
+    if (file && write_table(a, l, file) != 0) goto done;
+    snprintf(title, sizeof title, "Root locus: %s from %g to %g, %d branches", a->key, a->values[0],
+             a->values[a->n - 1], a->modes);
+    if (plot && plot_locus(plot, l, title, why, sizeof why) != 0) {
         cli_fail("%s", why);
         goto done;
     }
-    if (a->plot && !(plot = atomic_file_open(a->plot, why, sizeof why))) {
-        cli_fail("%s", why);
-        goto done;
-    }
-    if (file && plot && atomic_file_same(file, plot)) {
-        rc = cli_usage_error("locus", "--plot '%s' is the file of -o '%s': each output needs its own file", a->plot,
-                             a->output);
-        goto done;
-    }
-    if (a->output && write_table(a, l, file) != 0) goto done;
-    if (plot) {
-        char title[200];
-        snprintf(title, sizeof title, "Root locus: %s from %g to %g, %d branches", a->key, a->values[0],
-                 a->values[a->n - 1], a->modes);
-        if (plot_locus(plot, l, title, why, sizeof why) != 0) {
-            cli_fail("%s", why);
-            goto done;
-        }
-    }
-    FILE *msg = to_stdout ? stderr : stdout;
     if (rb_locus_crossing_count(l) == 0)
         fprintf(msg, "%s: no change of stability between %g and %g\n", a->key, a->values[0], a->values[a->n - 1]);
     for (int i = 0; i < rb_locus_crossing_count(l); i++)
         print_crossing(msg, a, l, i);
-    if (cli_commit(&plot) == 0 && cli_commit(&file) == 0 && cli_flush_stdout() == 0) rc = CLI_EXIT_OK;
+    rc = 0;
 done:
-    atomic_file_abort(plot);
-    atomic_file_abort(file);
     rb_locus_destroy(l);
     return rc;
 }
 
-static int run(int argc, char **argv)
+/* The model at the first value (its tables are inputs), the outputs (checked before the work),
+   the work, the commit. */
+static int execute(locus_args *a)
 {
-    locus_args a;
+    atomic_file *file = NULL, *plot = NULL;
+    char why[512], first[200];
     int rc;
-    memset(&a, 0, sizeof a);
-    const cmdline_option options[] = {
-        {"--vary", .value = &a.vary_text}, {"--modes", .value = &a.modes_text}, {"-o", .value = &a.output},
-        {"--output", .value = &a.output},  {"--plot", .value = &a.plot},
-    };
-    rc = cmdline_parse(&a.cmd, &cli_cmd_locus, argc, argv, options, CMDLINE_COUNT(options));
-    if (rc < 0) rc = validate(&a);
-    if (rc < 0) rc = compute(&a);
-    free(a.values);
-    cmdline_free(&a.cmd);
-    return rc;
+    job j;
+    if (a->plot && plot_check_driver(a->plot_format, why, sizeof why) != 0) return cli_fail("%s", why);
+    const int to_stdout = a->output && strcmp(a->output, "-") == 0;
+    snprintf(first, sizeof first, "%s=%.17g", a->key, a->values[0]);
+    if ((rc = job_start(&j, "locus", &a->cmd, 0)) < 0 && (rc = job_inputs_at(&j, &a->cmd, first)) < 0 &&
+        (!a->output || (file = job_open(&j, "-o", a->output, NULL, &rc))) &&
+        (!a->plot || (plot = job_open(&j, "--plot", a->plot, NULL, &rc))) &&
+        (rc = compute_and_write(a, file, plot, to_stdout ? stderr : stdout)) == 0)
+        rc = job_commit(&j);
+    return job_end(&j, rc);
 }
+
+static int parse(int argc, char **argv, locus_args *a)
+{
+    const cmdline_option options[] = {
+        {"--vary", .value = &a->vary_text}, {"--modes", .value = &a->modes_text}, {"-o", .value = &a->output},
+        {"--output", .value = &a->output},  {"--plot", .value = &a->plot},
+    };
+    return cmdline_parse(&a->cmd, &cli_cmd_locus, argc, argv, options, CMDLINE_COUNT(options));
+}
+
+static void release(locus_args *a)
+{
+    free(a->values);
+    cmdline_free(&a->cmd);
+}
+
+CMDLINE_RUN_STEPS(locus_args, cmdline_no_init, parse, validate, execute, release)

@@ -16,6 +16,7 @@
 #include "cmdline.h"
 #include "csv.h"
 #include "model_args.h"
+#include "plant_out.h"
 #include "outputs.h"
 #include "table_out.h"
 
@@ -88,70 +89,6 @@ static int validate(reduce_args *a)
     return -1;
 }
 
-static void write_matrix(FILE *out, const double *x, int rows, int cols)
-{
-    char buf[CSV_DOUBLE_SIZE];
-    for (int i = 0; i < rows; i++)
-        for (int j = 0; j < cols; j++)
-            fprintf(out, "%s%s", csv_double(buf, x[(size_t)i * cols + j] + 0.0), j + 1 < cols ? "," : "\n");
-}
-
-static int write_dir(const char *dir, const rb_plant *pl)
-{
-    static const char *const names[4] = {"A.csv", "B.csv", "C.csv", "D.csv"};
-    const char which[4] = {'A', 'B', 'C', 'D'};
-    int nx, nu, ny, rc = CLI_EXIT_OK;
-    char why[512], path[4][4096];
-    atomic_file *f[4] = {0};
-    rb_plant_size(pl, &nx, &nu, &ny);
-    const int rows[4] = {nx, nx, ny, ny}, cols[4] = {nx, nu, nx, nu};
-    struct stat sb;
-    if (mkdir(dir, 0777) != 0 && !(errno == EEXIST && stat(dir, &sb) == 0 && S_ISDIR(sb.st_mode)))
-        return cli_fail("cannot create directory '%s': %s", dir, strerror(errno == EEXIST ? ENOTDIR : errno));
-    for (int k = 0; k < 4 && rc == CLI_EXIT_OK; k++) {
-        snprintf(path[k], sizeof path[k], "%s/%s", dir, names[k]);
-        if (!(f[k] = atomic_file_open(path[k], why, sizeof why)))
-            rc = cli_fail("%s", why);
-        else
-            write_matrix(atomic_file_stream(f[k]), rb_plant_matrix(pl, which[k]), rows[k], cols[k]);
-    }
-    for (int k = 0; k < 4 && rc == CLI_EXIT_OK; k++)
-        if (cli_commit(&f[k]) != 0) rc = CLI_EXIT_FAILURE;
-    for (int k = 0; k < 4; k++) atomic_file_abort(f[k]);
-    return rc;
-}
-
-static int write_mat_file(const char *path, const rb_plant *pl)
-{
-    int nx, nu, ny, rc = CLI_EXIT_FAILURE;
-    char why[512];
-    rb_plant_size(pl, &nx, &nu, &ny);
-    const char **sn = malloc((size_t)nx * sizeof *sn), *in[8], *on[8];
-    if (!sn || nu > 8 || ny > 8) {
-        free(sn);
-        return cli_fail("out of memory");
-    }
-    for (int i = 0; i < nx; i++) sn[i] = rb_plant_state_name(pl, i);
-    for (int i = 0; i < nu; i++) in[i] = rb_plant_input_name(i);
-    for (int i = 0; i < ny; i++) on[i] = rb_plant_output_name(i);
-    const mat_var v[7] = {
-        {"A", nx, nx, rb_plant_matrix(pl, 'A'), NULL}, {"B", nx, nu, rb_plant_matrix(pl, 'B'), NULL},
-        {"C", ny, nx, rb_plant_matrix(pl, 'C'), NULL}, {"D", ny, nu, rb_plant_matrix(pl, 'D'), NULL},
-        {"state_names", nx, 1, NULL, sn},            {"input_names", nu, 1, NULL, in},
-        {"output_names", ny, 1, NULL, on},
-    };
-    atomic_file *f = atomic_file_open(path, why, sizeof why);
-    if (!f)
-        cli_fail("%s", why);
-    else if (mat_write(atomic_file_temp_path(f), v, 7, why, sizeof why) != 0)
-        cli_fail("%s", why);
-    else if (cli_commit(&f) == 0)
-        rc = CLI_EXIT_OK;
-    atomic_file_abort(f);
-    free(sn);
-    return rc;
-}
-
 /* the error table on stdout: per path max |G_r - G| / max |G| over the band */
 static int print_errors(const reduce_args *a, const rb_params *p, const rb_sim_options *o, const rb_plant *pl,
                         rb_error *err)
@@ -199,55 +136,36 @@ static int print_errors(const reduce_args *a, const rb_params *p, const rb_sim_o
     return st == RB_OK ? 0 : cli_fail_lib(st, err);
 }
 
-/* Before the work: an output (the .mat file, or A..D.csv in the directory) that is the model file
-   or one of its tables is refused. */
-static int refuse_inputs(const reduce_args *a, const model_args *m)
-{
-    static const char *const names[4] = {"A.csv", "B.csv", "C.csv", "D.csv"};
-    char path[4096];
-    if (table_is_mat(a->output))
-        return outputs_refuse_model_inputs("reduce", "-o", a->output, a->cmd.model_path, m->model);
-    for (int k = 0; k < 4; k++) {
-        snprintf(path, sizeof path, "%s/%s", a->output, names[k]);
-        if (outputs_refuse_model_inputs("reduce", "-o", path, a->cmd.model_path, m->model)) return 1;
-    }
-    return 0;
-}
-
+/* The model, the outputs (the directory made, every file checked before the work), the reduced
+   plant and its error table, the commit. */
 static int reduce(const reduce_args *a)
 {
-    model_args m;
     rb_plant *pl = NULL;
     rb_error err = {RB_OK, ""};
-    rb_status st = model_args_load(&m, a->cmd.model_path, a->cmd.sets.item, a->cmd.sets.n, &err);
+    rb_status st;
+    plant_out po;
     int rc;
-    if (st != RB_OK) return cli_fail_lib(st, &err);
-    if (refuse_inputs(a, &m) != 0) {
-        model_args_release(&m);
-        return CLI_EXIT_USAGE;
+    job j;
+
+    if ((rc = job_start(&j, "reduce", &a->cmd, 1)) < 0 && (rc = plant_out_open(&po, &j, "-o", a->output, NULL)) < 0) {
+        if ((st = rb_plant_reduce(&j.m.params, &j.m.options, a->modes, a->static_correction, &pl, &err)) != RB_OK)
+            rc = cli_fail_lib(st, &err);
+        else if ((rc = print_errors(a, &j.m.params, &j.m.options, pl, &err)) == 0 && (rc = plant_out_write(&po, pl)) == 0)
+            rc = job_commit(&j);
     }
-    if ((st = rb_plant_reduce(&m.params, &m.options, a->modes, a->static_correction, &pl, &err)) != RB_OK)
-        rc = cli_fail_lib(st, &err);
-    else if ((rc = print_errors(a, &m.params, &m.options, pl, &err)) == 0)
-        rc = table_is_mat(a->output) ? write_mat_file(a->output, pl) : write_dir(a->output, pl);
-    if (rc == CLI_EXIT_OK) rc = cli_flush_stdout();
     rb_plant_destroy(pl);
-    model_args_release(&m);
-    return rc;
+    return job_end(&j, rc);
 }
 
-static int run(int argc, char **argv)
+static int parse(int argc, char **argv, reduce_args *a)
 {
-    reduce_args a;
-    int rc;
-    memset(&a, 0, sizeof a);
     const cmdline_option options[] = {
-        {"--modes", .value = &a.modes_text}, {"--band", .value = &a.band_text}, {"-o", .value = &a.output},
-        {"--output", .value = &a.output},    {"--static", .flag = &a.static_correction},
+        {"--modes", .value = &a->modes_text}, {"--band", .value = &a->band_text}, {"-o", .value = &a->output},
+        {"--output", .value = &a->output},    {"--static", .flag = &a->static_correction},
     };
-    rc = cmdline_parse(&a.cmd, &cli_cmd_reduce, argc, argv, options, CMDLINE_COUNT(options));
-    if (rc < 0) rc = validate(&a);
-    if (rc < 0) rc = reduce(&a);
-    cmdline_free(&a.cmd);
-    return rc;
+    return cmdline_parse(&a->cmd, &cli_cmd_reduce, argc, argv, options, CMDLINE_COUNT(options));
 }
+
+static void release(reduce_args *a) { cmdline_free(&a->cmd); }
+
+CMDLINE_RUN_STEPS(reduce_args, cmdline_no_init, parse, validate, reduce, release)

@@ -551,25 +551,9 @@ static int parse_window(const char *text, double *a, double *b)
     return rc;
 }
 
-/* Checks every option value (the keys' existence is checked later, by the model). */
-static int validate(sweep_args *a)
+/* --sample, --seed, --design. Returns -1 to go on, else an exit status. */
+static int validate_sampling(sweep_args *a)
 {
-    int rc;
-
-    if (a->vary_texts.n == 0)
-        return cli_usage_error("sweep", "no --vary KEY=LIST given");
-    if (!a->metrics_text)
-        return cli_usage_error("sweep", "no --metrics LIST given");
-    if ((rc = cmdline_check_sets(&a->cmd, "beam.length=2")) >= 0)
-        return rc;
-    if (a->output && !*a->output)
-        return cli_bad_value("sweep", "-o", a->output, "expected a file name, or - for stdout");
-    if (a->threads_text) {
-        if (args_parse_int(a->threads_text, 1, MAX_THREADS, &a->threads) != 0)
-            return cli_bad_value("sweep", "--threads", a->threads_text, "expected an integer from 1 to 4096");
-    } else {
-        a->threads = a->default_threads > 0 ? a->default_threads : omp_get_max_threads();
-    }
     if (a->sample_text) {
         int n;
         if (args_parse_int(a->sample_text, 1, MAX_SAMPLES, &n) != 0)
@@ -593,8 +577,13 @@ static int validate(sweep_args *a)
             return cli_bad_value("sweep", "--design", a->design_text, "expected lhs or mc");
         a->design_mc = d == 1;
     }
-    if ((rc = parse_metrics(a)) >= 0)
-        return rc;
+    return -1;
+}
+
+/* --settle-fraction, --modes, --window (after the metrics). Returns -1 to go on, else an exit
+   status. */
+static int validate_metric_options(sweep_args *a)
+{
     a->settle_fraction = 0.05;
     if (a->settle_text) {
         if (!a->need_settle)
@@ -616,57 +605,88 @@ static int validate(sweep_args *a)
     } else if (a->need_window) {
         return cli_usage_error("sweep", "the metric tip_max_window needs --window A:B");
     }
+    return -1;
+}
 
+/* The --vary argument k: its key (once), its list or (with --sample) its distribution. Returns -1
+   to go on, else an exit status. */
+static int validate_vary(sweep_args *a, int k)
+{
+    vary *v = &a->vary[k];
+    const char *text = a->vary_texts.item[k], *eq = strchr(text, '=');
+    const char *type;
+    char why[256] = "";
+    char *key;
+    int prc;
+
+    v->text = text;
+    if (model_args_check_set(text) != 0)
+        return cli_bad_value("sweep", "--vary", text, "expected SECTION.KEY=LIST, e.g. motion.speed=0:0.5:3");
+    if (!(key = dup_trimmed(text, (size_t)(eq - text))))
+        return cli_fail("out of memory");
+    snprintf(v->key, sizeof v->key, "%s", key);
+    free(key);
+    for (int j = 0; j < k; j++)
+        if (strcmp(a->vary[j].key, v->key) == 0)
+            return cli_bad_value("sweep", "--vary", text, "this key is already varied");
+    type = key_type(v->key);
+    if (a->nsample > 0) {
+        prc = parse_dist(v, eq + 1, why, sizeof why);
+        if (prc == 1)
+            return cli_bad_value("sweep", "--vary", text,
+                             "with --sample, expected KEY=uniform(A,B) or KEY=normal(MU,SIGMA)");
+        if (prc != 0)
+            return cli_bad_value("sweep", "--vary", text, why);
+        if (type && strcmp(type, "real") != 0)
+            return cli_usage_error("sweep",
+                                   "invalid value '%s' for --vary: %s is a%s %s key; only "
+                                   "real keys take a distribution",
+                                   text, v->key, strcmp(type, "integer") == 0 ? "n" : "",
+                                   type);
+        return -1; /* unknown keys are found by check_keys; the draws come after validate_vary */
+    }
+    if (looks_like_dist(eq + 1))
+        return cli_usage_error("sweep", "invalid value '%s' for --vary: a distribution needs "
+                               "--sample N", text);
+    prc = parse_list(v, eq + 1, type && (strcmp(type, "real") == 0 || strcmp(type, "integer") == 0),
+                     why, sizeof why);
+    if (prc == -2)
+        return cli_fail("out of memory");
+    if (prc != 0)
+        return cli_bad_value("sweep", "--vary", text, why);
+    if (a->ncases > MAX_CASES / v->n)
+        return cli_usage_error("sweep", "the grid has more than %ld cases", MAX_CASES);
+    a->ncases *= v->n;
+    return -1;
+}
+
+/* Checks every option value (the keys' existence is checked later, by the model). */
+static int validate(sweep_args *a)
+{
+    int rc;
+
+    if (a->vary_texts.n == 0)
+        return cli_usage_error("sweep", "no --vary KEY=LIST given");
+    if (!a->metrics_text)
+        return cli_usage_error("sweep", "no --metrics LIST given");
+    if ((rc = cmdline_check_sets(&a->cmd, "beam.length=2")) >= 0)
+        return rc;
+    if (a->output && !*a->output)
+        return cli_bad_value("sweep", "-o", a->output, "expected a file name, or - for stdout");
+    if (a->threads_text) {
+        if (args_parse_int(a->threads_text, 1, MAX_THREADS, &a->threads) != 0)
+            return cli_bad_value("sweep", "--threads", a->threads_text, "expected an integer from 1 to 4096");
+    } else {
+        a->threads = a->default_threads > 0 ? a->default_threads : omp_get_max_threads();
+    }
+    if ((rc = validate_sampling(a)) >= 0 || (rc = parse_metrics(a)) >= 0 || (rc = validate_metric_options(a)) >= 0)
+        return rc;
     if (!(a->vary = calloc((size_t)a->vary_texts.n, sizeof *a->vary)))
         return cli_fail("out of memory");
     a->ncases = 1;
-    for (int k = 0; k < a->vary_texts.n; k++) {
-        vary *v = &a->vary[k];
-        const char *text = a->vary_texts.item[k], *eq = strchr(text, '=');
-        const char *type;
-        char why[256] = "";
-        char *key;
-        int prc;
-
-        v->text = text;
-        if (model_args_check_set(text) != 0)
-            return cli_bad_value("sweep", "--vary", text, "expected SECTION.KEY=LIST, e.g. motion.speed=0:0.5:3");
-        if (!(key = dup_trimmed(text, (size_t)(eq - text))))
-            return cli_fail("out of memory");
-        snprintf(v->key, sizeof v->key, "%s", key);
-        free(key);
-        for (int j = 0; j < k; j++)
-            if (strcmp(a->vary[j].key, v->key) == 0)
-                return cli_bad_value("sweep", "--vary", text, "this key is already varied");
-        type = key_type(v->key);
-        if (a->nsample > 0) {
-            prc = parse_dist(v, eq + 1, why, sizeof why);
-            if (prc == 1)
-                return cli_bad_value("sweep", "--vary", text,
-                                 "with --sample, expected KEY=uniform(A,B) or KEY=normal(MU,SIGMA)");
-            if (prc != 0)
-                return cli_bad_value("sweep", "--vary", text, why);
-            if (type && strcmp(type, "real") != 0)
-                return cli_usage_error("sweep",
-                                       "invalid value '%s' for --vary: %s is a%s %s key; only "
-                                       "real keys take a distribution",
-                                       text, v->key, strcmp(type, "integer") == 0 ? "n" : "",
-                                       type);
-            continue; /* unknown keys are found by check_keys; the draws come after the loop */
-        }
-        if (looks_like_dist(eq + 1))
-            return cli_usage_error("sweep", "invalid value '%s' for --vary: a distribution needs "
-                                   "--sample N", text);
-        prc = parse_list(v, eq + 1, type && (strcmp(type, "real") == 0 || strcmp(type, "integer") == 0),
-                         why, sizeof why);
-        if (prc == -2)
-            return cli_fail("out of memory");
-        if (prc != 0)
-            return cli_bad_value("sweep", "--vary", text, why);
-        if (a->ncases > MAX_CASES / v->n)
-            return cli_usage_error("sweep", "the grid has more than %ld cases", MAX_CASES);
-        a->ncases *= v->n;
-    }
+    for (int k = 0; k < a->vary_texts.n; k++)
+        if ((rc = validate_vary(a, k)) >= 0)
+            return rc;
     if (a->nsample > 0) {
         a->ncases = a->nsample;
         if (draw_samples(a) != 0)
@@ -754,143 +774,168 @@ static int cancel_on_signal(void *user, double fraction)
     return atomic_file_interrupted() != 0;
 }
 
-static void compute_case(const sweep_args *a, long c, case_result *r)
+/* The model of case c: the --set list, then the case's value of every varied key. 0, or -1 with
+   the error in r. */
+static int load_case(const sweep_args *a, long c, model_args *m, case_result *r)
 {
-    int nsets = a->cmd.sets.n + a->vary_texts.n;
+    int nsets = a->cmd.sets.n + a->vary_texts.n, rc = -1;
     int *idx = malloc((size_t)a->vary_texts.n * sizeof *idx);
     const char **sets = malloc((size_t)nsets * sizeof *sets);
     char **owned = calloc((size_t)a->vary_texts.n, sizeof *owned);
     rb_error err = {RB_OK, ""};
-    model_args m;
     rb_status st;
 
-    memset(r, 0, sizeof *r);
-    memset(&m, 0, sizeof m);
-    r->err.status = RB_OK;
-    if (!idx || !sets || !owned) {
-        r->err.status = RB_ERR_NOMEM;
-        snprintf(r->err.message, sizeof r->err.message, "out of memory");
-        goto done;
-    }
+    if (!idx || !sets || !owned)
+        goto nomem;
     case_indices(a, c, idx);
     for (int s = 0; s < a->cmd.sets.n; s++)
         sets[s] = a->cmd.sets.item[s];
     for (int k = 0; k < a->vary_texts.n; k++) {
-        if (!(owned[k] = assignment(&a->vary[k], idx[k]))) {
-            r->err.status = RB_ERR_NOMEM;
-            snprintf(r->err.message, sizeof r->err.message, "out of memory");
-            goto done;
-        }
+        if (!(owned[k] = assignment(&a->vary[k], idx[k])))
+            goto nomem;
         sets[a->cmd.sets.n + k] = owned[k];
     }
-    if ((st = model_args_load(&m, a->cmd.model_path, sets, nsets, &err)) != RB_OK) {
+    if ((st = model_args_load(m, a->cmd.model_path, sets, nsets, &err)) != RB_OK)
         set_error(r, st, &err);
-        goto done;
-    }
-
-    if (a->omega_count > 0) {
-        rb_modal_options o;
-        rb_modal *modal = NULL;
-        rb_modal_options_default(&o); /* clamped, in-plane */
-        o.model = m.options.model; /* model.type, as in 'modes' */
-        o.count = a->omega_count;
-        st = rb_modal_create(&m.params, &o, &modal, &err);
-        if (st == RB_OK)
-            st = rb_modal_solve(modal, m.options.speed, r->omega, NULL, NULL, &err);
-        rb_modal_destroy(modal);
-        if (st != RB_OK) {
-            set_error(r, st, &err);
-            goto done;
-        }
-        r->have_omega = 1;
-    }
-    if (a->need_stability) {
-        rb_stability *s = NULL;
-        if ((st = rb_stability_create(&m.params, &m.options, &s, &err)) != RB_OK) {
-            set_error(r, st, &err);
-            goto done;
-        }
-        int least = rb_stability_least_damped(s);
-        rb_eigenvalue e;
-        r->verdict = rb_stability_verdict(s);
-        r->least_damping = NAN;
-        if (least >= 0 && rb_stability_get(s, least, &e) == RB_OK)
-            r->least_damping = e.damping_ratio + 0.0;
-        double cutoff = 0.0; /* the K lowest modes: below the open loop's cut-off */
-        if ((st = rb_stability_mode_cutoff(&m.params, &m.options, a->modes, &cutoff, &err)) != RB_OK) {
-            rb_stability_destroy(s);
-            set_error(r, st, &err);
-            goto done;
-        }
-        const int lowest = rb_stability_least_damped_below(s, cutoff);
-        r->lowest_damping = NAN;
-        if (lowest >= 0 && rb_stability_get(s, lowest, &e) == RB_OK)
-            r->lowest_damping = e.damping_ratio + 0.0;
-        rb_stability_destroy(s);
-        r->have_stability = 1;
-    }
-    if (a->need_sim) {
-        rb_sim *sim = NULL;
-        rb_run_metrics_options po;
-        rb_run_metrics *pm = NULL;
-        rb_run_summary sum;
-        double tol = 1e-9 * m.options.step;
-
-        if (a->need_window && !(a->window_b <= m.options.duration + tol)) {
-            r->err.status = RB_ERR_INVALID;
-            snprintf(r->err.message, sizeof r->err.message,
-                     "tip_max_window: --window %s ends after output.duration = %g s (B must "
-                     "be at most output.duration)",
-                     a->window_text, m.options.duration);
-            goto done;
-        }
-        rb_run_metrics_options_default(&po);
-        po.late_from = LATE_FRACTION * m.options.duration - tol;
-        po.time_tol = tol;
-        po.window = a->need_window;
-        po.window_a = a->window_a;
-        po.window_b = a->window_b;
-        po.settle = a->need_settle;
-        po.settle_fraction = a->settle_fraction;
-        po.settle_ref = fabs(m.options.tip_deflection);
-        st = rb_run_metrics_create(&po, &pm, &err);
-        if (st == RB_OK)
-            st = rb_sim_create(&m.params, &m.options, &sim, &err);
-        if (st == RB_OK)
-            st = rb_sim_run(sim, rb_run_metrics_sample, pm, cancel_on_signal, NULL, &err);
-        rb_sim_destroy(sim);
-        if (pm && rb_run_metrics_get(pm, &sum, NULL) == RB_ERR_NOMEM) {
-            st = RB_ERR_NOMEM;
-            snprintf(err.message, sizeof err.message, "out of memory");
-        }
-        if (st == RB_OK && a->need_window && sum.window_samples == 0) {
-            st = RB_ERR_INVALID;
-            snprintf(err.message, sizeof err.message,
-                     "tip_max_window: no output sample in --window %s (output.step = %g s)",
-                     a->window_text, m.options.step);
-        }
-        if (st != RB_OK) {
-            rb_run_metrics_destroy(pm);
-            set_error(r, st, &err);
-            goto done;
-        }
-        r->tip_max = sum.tip_max;
-        r->tip_max_late = sum.tip_max_late;
-        r->peak_torque = sum.peak_torque;
-        r->tip_max_window = a->need_window ? sum.tip_max_window : 0;
-        r->settling_time = a->need_settle ? rb_sim_output_time(sum.settling_time, m.options.step) : 0;
-        rb_run_metrics_destroy(pm);
-        r->have_sim = 1;
-    }
-
+    else
+        rc = 0;
+    goto done;
+nomem:
+    r->err.status = RB_ERR_NOMEM;
+    snprintf(r->err.message, sizeof r->err.message, "out of memory");
 done:
-    model_args_release(&m);
     if (owned)
         for (int k = 0; k < a->vary_texts.n; k++)
             free(owned[k]);
     free(owned);
     free(sets);
     free(idx);
+    return rc;
+}
+
+/* omega1 .. omegaK of the case (model.type, as in 'modes'). 0, or -1 with the error in r. */
+static int case_omega(const sweep_args *a, const model_args *m, case_result *r)
+{
+    rb_error err = {RB_OK, ""};
+    rb_status st;
+    rb_modal_options o;
+    rb_modal *modal = NULL;
+    rb_modal_options_default(&o); /* clamped, in-plane */
+    o.model = m->options.model; /* model.type, as in 'modes' */
+    o.count = a->omega_count;
+    st = rb_modal_create(&m->params, &o, &modal, &err);
+    if (st == RB_OK)
+        st = rb_modal_solve(modal, m->options.speed, r->omega, NULL, NULL, &err);
+    rb_modal_destroy(modal);
+    if (st != RB_OK) {
+        set_error(r, st, &err);
+        return -1;
+    }
+    r->have_omega = 1;
+    return 0;
+}
+
+/* verdict, least_damping, lowest_damping of the case. 0, or -1 with the error in r. */
+static int case_stability(const sweep_args *a, const model_args *m, case_result *r)
+{
+    rb_error err = {RB_OK, ""};
+    rb_status st;
+    rb_stability *s = NULL;
+    if ((st = rb_stability_create(&m->params, &m->options, &s, &err)) != RB_OK) {
+        set_error(r, st, &err);
+        return -1;
+    }
+    int least = rb_stability_least_damped(s);
+    rb_eigenvalue e;
+    r->verdict = rb_stability_verdict(s);
+    r->least_damping = NAN;
+    if (least >= 0 && rb_stability_get(s, least, &e) == RB_OK)
+        r->least_damping = e.damping_ratio + 0.0;
+    double cutoff = 0.0; /* the K lowest modes: below the open loop's cut-off */
+    if ((st = rb_stability_mode_cutoff(&m->params, &m->options, a->modes, &cutoff, &err)) != RB_OK) {
+        rb_stability_destroy(s);
+        set_error(r, st, &err);
+        return -1;
+    }
+    const int lowest = rb_stability_least_damped_below(s, cutoff);
+    r->lowest_damping = NAN;
+    if (lowest >= 0 && rb_stability_get(s, lowest, &e) == RB_OK)
+        r->lowest_damping = e.damping_ratio + 0.0;
+    rb_stability_destroy(s);
+    r->have_stability = 1;
+    return 0;
+}
+
+/* The run metrics of the case's simulation (library: rb_run_metrics). 0, or -1 with the error in r. */
+static int case_sim(const sweep_args *a, const model_args *m, case_result *r)
+{
+    rb_error err = {RB_OK, ""};
+    rb_status st;
+    rb_sim *sim = NULL;
+    rb_run_metrics_options po;
+    rb_run_metrics *pm = NULL;
+    rb_run_summary sum;
+    double tol = 1e-9 * m->options.step;
+
+    if (a->need_window && !(a->window_b <= m->options.duration + tol)) {
+        r->err.status = RB_ERR_INVALID;
+        snprintf(r->err.message, sizeof r->err.message,
+                 "tip_max_window: --window %s ends after output.duration = %g s (B must "
+                 "be at most output.duration)",
+                 a->window_text, m->options.duration);
+        return -1;
+    }
+    rb_run_metrics_options_default(&po);
+    po.late_from = LATE_FRACTION * m->options.duration - tol;
+    po.time_tol = tol;
+    po.window = a->need_window;
+    po.window_a = a->window_a;
+    po.window_b = a->window_b;
+    po.settle = a->need_settle;
+    po.settle_fraction = a->settle_fraction;
+    po.settle_ref = fabs(m->options.tip_deflection);
+    st = rb_run_metrics_create(&po, &pm, &err);
+    if (st == RB_OK)
+        st = rb_sim_create(&m->params, &m->options, &sim, &err);
+    if (st == RB_OK)
+        st = rb_sim_run(sim, rb_run_metrics_sample, pm, cancel_on_signal, NULL, &err);
+    rb_sim_destroy(sim);
+    if (pm && rb_run_metrics_get(pm, &sum, NULL) == RB_ERR_NOMEM) {
+        st = RB_ERR_NOMEM;
+        snprintf(err.message, sizeof err.message, "out of memory");
+    }
+    if (st == RB_OK && a->need_window && sum.window_samples == 0) {
+        st = RB_ERR_INVALID;
+        snprintf(err.message, sizeof err.message,
+                 "tip_max_window: no output sample in --window %s (output.step = %g s)",
+                 a->window_text, m->options.step);
+    }
+    if (st != RB_OK) {
+        rb_run_metrics_destroy(pm);
+        set_error(r, st, &err);
+        return -1;
+    }
+    r->tip_max = sum.tip_max;
+    r->tip_max_late = sum.tip_max_late;
+    r->peak_torque = sum.peak_torque;
+    r->tip_max_window = a->need_window ? sum.tip_max_window : 0;
+    r->settling_time = a->need_settle ? rb_sim_output_time(sum.settling_time, m->options.step) : 0;
+    rb_run_metrics_destroy(pm);
+    r->have_sim = 1;
+    return 0;
+}
+
+static void compute_case(const sweep_args *a, long c, case_result *r)
+{
+    model_args m;
+
+    memset(r, 0, sizeof *r);
+    memset(&m, 0, sizeof m);
+    r->err.status = RB_OK;
+    if (load_case(a, c, &m, r) == 0 && (a->omega_count == 0 || case_omega(a, &m, r) == 0) &&
+        (!a->need_stability || case_stability(a, &m, r) == 0))
+        (void)(!a->need_sim || case_sim(a, &m, r) == 0);
+    model_args_release(&m);
 }
 
 /* ---- the CSV -------------------------------------------------------------------------------- */
@@ -1138,153 +1183,193 @@ static char *format_block(const sweep_args *a, long first, long count, const cas
 }
 
 
-/* Every rank calls this (also when its command line was wrong, status >= 0): the start is agreed
- * on before any case runs, so that no rank waits for one that has stopped. */
-static int sweep(sweep_args *a, const sweep_comm *comm, int status)
-{
-    atomic_file *file = NULL;
+/* One rank's study: its outputs (rank 0), its rows and messages. */
+typedef struct sweep_state {
     outputs outs;
-    FILE *out = NULL;
+    atomic_file *file; /* rank 0, -o FILE */
+    FILE *out;         /* rank 0: where the rows go */
     study_progress sp;
-    sweep_sender *sender = NULL;
-    case_result *rows = NULL;
-    char *inbox = NULL;
-    size_t inbox_cap = 0;
-    long block, nblocks, failed = 0, written = 0;
-    int rc, v[4], write_failed = 0, root = comm->rank == 0;
-    struct timespec t0;
+    sweep_sender *sender; /* the other ranks */
+    case_result *rows;
+    char *inbox;
+    size_t inbox_cap;
+    long block, nblocks, failed, written;
+    int v[4]; /* rank 0's status, the worst status, the largest and (negated) smallest thread count */
+    int root;
+} sweep_state;
 
-    clock_gettime(CLOCK_MONOTONIC, &t0);
-    outputs_init(&outs, "sweep");
-    /* From the start, so that a signal during the set-up also keeps the (empty) FILE.partial
-     * instead of killing the process; with MPI ranks the launcher's signal handling stays. */
-    if (comm->size == 1)
-        atomic_file_catch_interrupts(1);
-    if (status < 0 && root)
-        status = prepare(a, &outs, &file, &out);
-    if (status < 0 && (!(rows = calloc((size_t)a->threads * BLOCK_PER_THREAD, sizeof *rows)) ||
-                       (!root && !(sender = sweep_sender_create(comm)))))
+/* The start, agreed on by all ranks before any case runs. Returns -1 to go on, else the exit
+   status (reported by rank 0). */
+static int agree_start(sweep_args *a, const sweep_comm *comm, sweep_state *st, int status)
+{
+    if (status < 0 && st->root)
+        status = prepare(a, &st->outs, &st->file, &st->out);
+    if (status < 0 && (!(st->rows = calloc((size_t)a->threads * BLOCK_PER_THREAD, sizeof *st->rows)) ||
+                       (!st->root && !(st->sender = sweep_sender_create(comm)))))
         status = cli_fail("out of memory");
-    /* v: rank 0's status, the worst status, the largest and (negated) smallest thread count */
-    v[0] = root ? status : -1;
-    v[1] = status;
-    v[2] = status < 0 ? a->threads : 0;
-    v[3] = status < 0 ? -a->threads : -MAX_THREADS;
-    sweep_comm_allreduce_max(comm, v, 4);
-    if (v[1] >= 0) {
-        rc = v[0] >= 0 ? v[0] : CLI_EXIT_FAILURE;
-        if (root && v[0] < 0)
-            cli_fail("another MPI rank could not start the study (exit status %d); nothing "
-                     "was written", v[1]);
-        goto done;
-    }
-    /* One block size for all ranks: BLOCK_PER_THREAD cases per thread of the widest rank (the
-     * narrower ranks grow their rows to it); on several ranks smaller, down to one case per
-     * thread, so that a small study still gives every rank MIN_BLOCKS_PER_RANK blocks. */
-    block = (long)v[2] * BLOCK_PER_THREAD;
+    st->v[0] = st->root ? status : -1;
+    st->v[1] = status;
+    st->v[2] = status < 0 ? a->threads : 0;
+    st->v[3] = status < 0 ? -a->threads : -MAX_THREADS;
+    sweep_comm_allreduce_max(comm, st->v, 4);
+    if (st->v[1] < 0)
+        return -1;
+    if (st->root && st->v[0] < 0)
+        cli_fail("another MPI rank could not start the study (exit status %d); nothing "
+                 "was written", st->v[1]);
+    return st->v[0] >= 0 ? st->v[0] : CLI_EXIT_FAILURE;
+}
+
+/* One block size for all ranks: BLOCK_PER_THREAD cases per thread of the widest rank (the
+ * narrower ranks grow their rows to it); on several ranks smaller, down to one case per
+ * thread, so that a small study still gives every rank MIN_BLOCKS_PER_RANK blocks. */
+static void choose_blocks(const sweep_args *a, const sweep_comm *comm, sweep_state *st)
+{
+    long block = (long)st->v[2] * BLOCK_PER_THREAD;
     if (comm->size > 1) {
         long even = (a->ncases + (long)MIN_BLOCKS_PER_RANK * comm->size - 1) /
                     ((long)MIN_BLOCKS_PER_RANK * comm->size);
         if (even < block)
-            block = even > v[2] ? even : v[2];
+            block = even > st->v[2] ? even : st->v[2];
     }
     if (block > (long)a->threads * BLOCK_PER_THREAD) {
-        case_result *r = realloc(rows, (size_t)block * sizeof *rows);
+        case_result *r = realloc(st->rows, (size_t)block * sizeof *st->rows);
         if (!r) {
             cli_fail("out of memory");
             sweep_comm_abort(comm, CLI_EXIT_FAILURE);
         }
-        rows = r;
+        st->rows = r;
     }
-    nblocks = (a->ncases + block - 1) / block;
+    st->block = block;
+    st->nblocks = (a->ncases + block - 1) / block;
+}
 
-    openblas_set_num_threads(1); /* the parallelism is over the cases */
-    sp.done = 0;
-    sp.total = a->ncases;
-    if (root) {
-        write_header(out, a);
-        progress_begin(&sp.bar, "sweep");
-        if (sweep_comm_terminal(comm))
-            sp.bar.enabled = 1; /* mpirun forwards rank 0's stderr to the terminal */
-        if (a->quiet)
-            sp.bar.enabled = 0;
-    }
-    for (long b = 0; b < nblocks && !atomic_file_interrupted(); b++) {
-        long first = b * block, count = a->ncases - first < block ? a->ncases - first : block;
-        int owner = (int)(b % comm->size), tag = sweep_comm_block_tag(b);
-        if (owner == comm->rank) {
-            failed += compute_block(a, first, count, rows, root ? &sp : NULL);
-            if (root) {
-                for (long i = 0; i < count; i++) {
-                    if (rows[i].err.status == RB_ERR_CANCELLED && atomic_file_interrupted()) {
-                        written = first + i; /* the rows before the first cancelled case */
-                        break;
-                    }
-                    write_row(out, a, first + i, &rows[i]);
-                    written = first + i + 1;
-                }
-            } else {
-                size_t len = 0;
-                char *text = format_block(a, first, count, rows, &len);
-                if (!text) {
-                    fprintf(stderr, "rotbeam: rank %d: out of memory\n", comm->rank);
-                    sweep_comm_abort(comm, CLI_EXIT_FAILURE);
-                }
-                sweep_sender_send(sender, text, len, tag);
+/* Block b on its owner: computed; on rank 0 its rows written (up to the first case an interrupt
+   cancelled), elsewhere sent to rank 0. */
+static void own_block(const sweep_args *a, const sweep_comm *comm, sweep_state *st, long first, long count,
+                      int tag)
+{
+    st->failed += compute_block(a, first, count, st->rows, st->root ? &st->sp : NULL);
+    if (st->root) {
+        for (long i = 0; i < count; i++) {
+            if (st->rows[i].err.status == RB_ERR_CANCELLED && atomic_file_interrupted()) {
+                st->written = first + i; /* the rows before the first cancelled case */
+                break;
             }
-        } else if (root) {
-            size_t len = 0;
-            if (sweep_comm_recv(comm, owner, tag, &inbox, &inbox_cap, &len) != 0) {
-                atomic_file_abort(file);
+            write_row(st->out, a, first + i, &st->rows[i]);
+            st->written = first + i + 1;
+        }
+        return;
+    }
+    size_t len = 0;
+    char *text = format_block(a, first, count, st->rows, &len);
+    if (!text) {
+        fprintf(stderr, "rotbeam: rank %d: out of memory\n", comm->rank);
+        sweep_comm_abort(comm, CLI_EXIT_FAILURE);
+    }
+    sweep_sender_send(st->sender, text, len, tag);
+}
+
+/* Every block, in order: computed by its owner, written by rank 0 (received from the owner). */
+static void run_blocks(const sweep_args *a, const sweep_comm *comm, sweep_state *st)
+{
+    openblas_set_num_threads(1); /* the parallelism is over the cases */
+    st->sp.done = 0;
+    st->sp.total = a->ncases;
+    if (st->root) {
+        write_header(st->out, a);
+        progress_begin(&st->sp.bar, "sweep");
+        if (sweep_comm_terminal(comm))
+            st->sp.bar.enabled = 1; /* mpirun forwards rank 0's stderr to the terminal */
+        if (a->quiet)
+            st->sp.bar.enabled = 0;
+    }
+    for (long b = 0; b < st->nblocks && !atomic_file_interrupted(); b++) {
+        long first = b * st->block, count = a->ncases - first < st->block ? a->ncases - first : st->block;
+        int owner = (int)(b % comm->size), tag = sweep_comm_block_tag(b);
+        size_t len = 0;
+        if (owner == comm->rank) {
+            own_block(a, comm, st, first, count, tag);
+        } else if (st->root) {
+            if (sweep_comm_recv(comm, owner, tag, &st->inbox, &st->inbox_cap, &len) != 0) {
+                atomic_file_abort(st->file);
                 cli_fail("out of memory");
                 sweep_comm_abort(comm, CLI_EXIT_FAILURE);
             }
-            fwrite(inbox, 1, len, out);
-            sp.done += count;
-            progress_update_count(&sp.bar, sp.done, sp.total, "cases");
+            fwrite(st->inbox, 1, len, st->out);
+            st->sp.done += count;
+            progress_update_count(&st->sp.bar, st->sp.done, st->sp.total, "cases");
         }
     }
-    sweep_sender_destroy(sender); /* waits for the last block to be received */
-    sender = NULL;
-    failed = sweep_comm_sum_long(comm, failed);
+    sweep_sender_destroy(st->sender); /* waits for the last block to be received */
+    st->sender = NULL;
+    st->failed = sweep_comm_sum_long(comm, st->failed);
+}
 
-    rc = CLI_EXIT_OK;
-    if (root && atomic_file_interrupted()) {
-        progress_end(&sp.bar);
-        rc = keep_interrupted(a, &outs, file, out, written);
-        file = NULL;
-    } else if (root) {
-        double wall = progress_seconds_since(&t0);
-        progress_end(&sp.bar);
-        if (ferror(out) || (!file && fflush(stdout) != 0))
-            write_failed = 1;
-        if (file) {
-            rc = outputs_commit(&outs);
-            file = NULL;
-        } else if (write_failed) {
-            rc = cli_fail("cannot write to standard output: %s", strerror(errno ? errno : EIO));
-        }
-        if (rc == CLI_EXIT_OK && !a->quiet) {
-            char threads[32];
-            if (-v[3] == v[2])
-                snprintf(threads, sizeof threads, "%d thread%s", v[2], v[2] == 1 ? "" : "s");
-            else
-                snprintf(threads, sizeof threads, "%d to %d threads", -v[3], v[2]);
-            fprintf(stderr,
-                    "rotbeam sweep: %ld case%s (%ld failed) in %.3f s wall, %d MPI rank%s x %s, "
-                    "%.4g cases/s\n",
-                    a->ncases, a->ncases == 1 ? "" : "s", failed, wall, comm->size,
-                    comm->size == 1 ? "" : "s", threads,
-                    wall > 0 ? (double)a->ncases / wall : 0.0);
-        }
+/* Rank 0 after the study: the output committed, the summary line. Returns the exit status. */
+static int finish_root(const sweep_args *a, const sweep_comm *comm, sweep_state *st, const struct timespec *t0)
+{
+    const int *v = st->v;
+    int rc = CLI_EXIT_OK, write_failed = 0;
+    double wall = progress_seconds_since(t0);
+
+    progress_end(&st->sp.bar);
+    if (ferror(st->out) || (!st->file && fflush(stdout) != 0))
+        write_failed = 1;
+    if (st->file) {
+        rc = outputs_commit(&st->outs);
+        st->file = NULL;
+    } else if (write_failed) {
+        rc = cli_fail("cannot write to standard output: %s", strerror(errno ? errno : EIO));
     }
-    sweep_comm_bcast_int(comm, &rc); /* every rank exits with rank 0's status */
+    if (rc == CLI_EXIT_OK && !a->quiet) {
+        char threads[32];
+        if (-v[3] == v[2])
+            snprintf(threads, sizeof threads, "%d thread%s", v[2], v[2] == 1 ? "" : "s");
+        else
+            snprintf(threads, sizeof threads, "%d to %d threads", -v[3], v[2]);
+        fprintf(stderr,
+                "rotbeam sweep: %ld case%s (%ld failed) in %.3f s wall, %d MPI rank%s x %s, "
+                "%.4g cases/s\n",
+                a->ncases, a->ncases == 1 ? "" : "s", st->failed, wall, comm->size, comm->size == 1 ? "" : "s",
+                threads, wall > 0 ? (double)a->ncases / wall : 0.0);
+    }
+    return rc;
+}
 
-done:
-    sweep_sender_destroy(sender);
-    outputs_abort(&outs);
-    free(rows);
-    free(inbox);
+/* Every rank calls this (also when its command line was wrong, status >= 0): the start is agreed
+ * on before any case runs, so that no rank waits for one that has stopped. */
+static int sweep(sweep_args *a, const sweep_comm *comm, int status)
+{
+    sweep_state st;
+    struct timespec t0;
+    int rc;
+
+    memset(&st, 0, sizeof st);
+    st.root = comm->rank == 0;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    outputs_init(&st.outs, "sweep");
+    /* From the start, so that a signal during the set-up also keeps the (empty) FILE.partial
+     * instead of killing the process; with MPI ranks the launcher's signal handling stays. */
+    if (comm->size == 1)
+        atomic_file_catch_interrupts(1);
+    if ((rc = agree_start(a, comm, &st, status)) < 0) {
+        choose_blocks(a, comm, &st);
+        run_blocks(a, comm, &st);
+        rc = CLI_EXIT_OK;
+        if (st.root && atomic_file_interrupted()) {
+            progress_end(&st.sp.bar);
+            rc = keep_interrupted(a, &st.outs, st.file, st.out, st.written);
+            st.file = NULL;
+        } else if (st.root) {
+            rc = finish_root(a, comm, &st, &t0);
+        }
+        sweep_comm_bcast_int(comm, &rc); /* every rank exits with rank 0's status */
+    }
+    sweep_sender_destroy(st.sender);
+    outputs_abort(&st.outs);
+    free(st.rows);
+    free(st.inbox);
     return rc;
 }
 

@@ -19,6 +19,7 @@
 #include "outputs.h"
 #include "cli.h"
 #include "cmdline.h"
+#include "job.h"
 #include "model_args.h"
 #include "progress.h"
 
@@ -332,51 +333,52 @@ static void print_gain_row(const char *label, const tune_args *a, const double *
     printf("\n");
 }
 
-static int tune(tune_args *a)
+/* The tuner for the model m with the options of a, prepared. */
+static rb_status make_tuner(const tune_args *a, const model_args *m, rb_tune **t, rb_error *err)
 {
-    model_args m;
-    rb_error err = {RB_OK, ""};
     rb_status st;
-    rb_tune *t = NULL;
-    start_job *jobs = NULL;
-    rb_tune_speed_eval *ev_t = NULL, *ev_m = NULL;
-    atomic_file *file = NULL;
-    outputs outs;
-    int rc = CLI_EXIT_FAILURE;
+    if ((st = rb_tune_create(&m->params, &m->options, t, err)) != RB_OK)
+        return st;
+    for (int k = 0; k < a->ngains; k++) {
+        if ((st = rb_tune_add_gain(*t, a->gain[k], err)) != RB_OK)
+            return st;
+        if ((!isnan(a->lo[k]) || !isnan(a->hi[k])) &&
+            (st = rb_tune_set_bounds(*t, a->gain[k], a->lo[k], a->hi[k], err)) != RB_OK)
+            return st;
+    }
+    if ((st = rb_tune_set_speeds(*t, a->speeds, a->nspeeds, err)) != RB_OK ||
+        (st = rb_tune_set_objective(*t, a->objective, a->modes, err)) != RB_OK ||
+        (st = rb_tune_set_algorithm(*t, a->algorithm, err)) != RB_OK ||
+        (st = rb_tune_set_starts(*t, a->starts, a->seed, err)) != RB_OK ||
+        (st = rb_tune_set_stopping(*t, a->xtol, a->max_evals, err)) != RB_OK)
+        return st;
+    return rb_tune_prepare(*t, err);
+}
+
+/* What the tuning found, and both gain sets evaluated the same way. */
+typedef struct tune_outcome {
+    rb_tune_result best;
+    double own[RB_TUNE_MAX_GAINS]; /* the model's own gains */
+    rb_tune_eval et, em;           /* tuned, own */
+    rb_tune_speed_eval *ev_t, *ev_m; /* per speed */
+    double edge, edge_speed;       /* a merger of two judged roots at the optimum */
+} tune_outcome;
+
+/* Every start (in parallel, a progress bar), then the best in start order. 0, or an exit status
+   (reported). */
+static int run_starts(const tune_args *a, rb_tune *t, rb_tune_result *best)
+{
+    start_job *jobs = calloc((size_t)a->starts, sizeof *jobs);
+    rb_tune_result *results = malloc((size_t)a->starts * sizeof *results);
+    rb_error err = {RB_OK, ""};
+    rb_status st = RB_OK;
+    int rc = 0, done_starts = 0;
     progress bar;
 
-    st = model_args_load(&m, a->cmd.model_path, a->cmd.sets.item, a->cmd.sets.n, &err);
-    if (st != RB_OK)
-        return cli_fail_lib(st, &err);
-    outputs_init(&outs, "tune");
-    outputs_input(&outs, "the model file", a->cmd.model_path);
-    outputs_input_tables(&outs, m.model);
-    if (a->output && !(file = outputs_open(&outs, "-o", a->output, NULL, &rc)))
-        goto done;
-    rc = CLI_EXIT_FAILURE;
-    if ((st = rb_tune_create(&m.params, &m.options, &t, &err)) != RB_OK)
-        goto lib_fail;
-    for (int k = 0; k < a->ngains; k++) {
-        if ((st = rb_tune_add_gain(t, a->gain[k], &err)) != RB_OK)
-            goto lib_fail;
-        if ((!isnan(a->lo[k]) || !isnan(a->hi[k])) &&
-            (st = rb_tune_set_bounds(t, a->gain[k], a->lo[k], a->hi[k], &err)) != RB_OK)
-            goto lib_fail;
-    }
-    if ((st = rb_tune_set_speeds(t, a->speeds, a->nspeeds, &err)) != RB_OK ||
-        (st = rb_tune_set_objective(t, a->objective, a->modes, &err)) != RB_OK ||
-        (st = rb_tune_set_algorithm(t, a->algorithm, &err)) != RB_OK ||
-        (st = rb_tune_set_starts(t, a->starts, a->seed, &err)) != RB_OK ||
-        (st = rb_tune_set_stopping(t, a->xtol, a->max_evals, &err)) != RB_OK ||
-        (st = rb_tune_prepare(t, &err)) != RB_OK)
-        goto lib_fail;
-
-    jobs = calloc((size_t)a->starts, sizeof *jobs);
-    ev_t = calloc((size_t)a->nspeeds, sizeof *ev_t);
-    ev_m = calloc((size_t)a->nspeeds, sizeof *ev_m);
-    if (!jobs || !ev_t || !ev_m) {
-        rc = cli_fail("out of memory");
-        goto done;
+    if (!jobs || !results) {
+        free(jobs);
+        free(results);
+        return cli_fail("out of memory");
     }
     openblas_set_num_threads(1); /* the parallelism is over the starts */
     if (a->threads > 0)
@@ -384,7 +386,6 @@ static int tune(tune_args *a)
     progress_begin(&bar, "tune");
     if (a->quiet)
         bar.enabled = 0;
-    int done_starts = 0;
 #pragma omp parallel for schedule(dynamic, 1)
     for (int k = 0; k < a->starts; k++) {
         jobs[k].err.status = RB_OK;
@@ -397,58 +398,66 @@ static int tune(tune_args *a)
         }
     }
     progress_end(&bar);
-    for (int k = 0; k < a->starts; k++) {
-        if (jobs[k].st != RB_OK) {
+    for (int k = 0; k < a->starts && !rc; k++) {
+        if (jobs[k].st != RB_OK)
             rc = cli_fail_lib(jobs[k].st, &jobs[k].err);
-            goto done;
-        }
-    }
-    rb_tune_result *results = malloc((size_t)a->starts * sizeof *results);
-    if (!results) {
-        rc = cli_fail("out of memory");
-        goto done;
-    }
-    for (int k = 0; k < a->starts; k++)
         results[k] = jobs[k].r;
-    rb_tune_result best;
-    st = rb_tune_pick(t, results, a->starts, &best, &err);
+    }
+    if (!rc && (st = rb_tune_pick(t, results, a->starts, best, &err)) != RB_OK)
+        rc = cli_fail_lib(st, &err);
+    free(jobs);
     free(results);
-    if (st != RB_OK)
-        goto lib_fail;
+    return rc;
+}
 
-    /* the model's own gains, evaluated the same way */
-    double own[RB_TUNE_MAX_GAINS];
-    for (int k = 0; k < a->ngains; k++) {
-        const rb_control_options *c = &m.options.control;
-        own[k] = a->gain[k] == RB_TUNE_MEF_G1   ? c->mef_g1
-                 : a->gain[k] == RB_TUNE_MEF_G2 ? c->mef_g2
-                 : a->gain[k] == RB_TUNE_MEF_G3 ? c->mef_g3
-                                                : c->ppf_gain;
-    }
-    rb_tune_eval et, em;
-    if ((st = rb_tune_evaluate(t, best.gains, &et, ev_t, &err)) != RB_OK ||
-        (st = rb_tune_evaluate(t, own, &em, ev_m, &err)) != RB_OK)
-        goto lib_fail;
-    double edge = INFINITY, edge_speed = NAN; /* a merger of two judged roots at the optimum */
-    if ((st = rb_tune_edge(t, best.gains, &edge, &edge_speed, &err)) != RB_OK)
-        goto lib_fail;
+/* The value of gain g in the control options c. */
+static double gain_of(const rb_control_options *c, rb_tune_gain g)
+{
+    return g == RB_TUNE_MEF_G1 ? c->mef_g1 : g == RB_TUNE_MEF_G2 ? c->mef_g2 : g == RB_TUNE_MEF_G3 ? c->mef_g3 : c->ppf_gain;
+}
 
-    /* the report */
-    rb_sim_options ot = m.options;
-    int any_mef = 0, any_ppf = 0;
+/* The tuned and the model's gains evaluated at every speed, and the edge check. 0, or an exit
+   status (reported). */
+static int evaluate(const tune_args *a, const model_args *m, rb_tune *t, tune_outcome *r)
+{
+    rb_error err = {RB_OK, ""};
+    rb_status st;
+
+    r->ev_t = calloc((size_t)a->nspeeds, sizeof *r->ev_t);
+    r->ev_m = calloc((size_t)a->nspeeds, sizeof *r->ev_m);
+    if (!r->ev_t || !r->ev_m)
+        return cli_fail("out of memory");
+    for (int k = 0; k < a->ngains; k++)
+        r->own[k] = gain_of(&m->options.control, a->gain[k]);
+    r->edge = INFINITY;
+    r->edge_speed = NAN;
+    if ((st = rb_tune_evaluate(t, r->best.gains, &r->et, r->ev_t, &err)) != RB_OK ||
+        (st = rb_tune_evaluate(t, r->own, &r->em, r->ev_m, &err)) != RB_OK ||
+        (st = rb_tune_edge(t, r->best.gains, &r->edge, &r->edge_speed, &err)) != RB_OK)
+        return cli_fail_lib(st, &err);
+    return 0;
+}
+
+/* The model's options with the controllers of the tuned gains enabled. */
+static rb_sim_options tuned_controllers(const tune_args *a, const model_args *m)
+{
+    rb_sim_options ot = m->options;
     for (int k = 0; k < a->ngains; k++) {
-        any_mef |= a->gain[k] != RB_TUNE_PPF_GAIN;
-        any_ppf |= a->gain[k] == RB_TUNE_PPF_GAIN;
+        if (a->gain[k] != RB_TUNE_PPF_GAIN)
+            ot.control.mef_enabled = 1;
+        else
+            ot.control.ppf_enabled = 1;
     }
-    if (any_mef)
-        ot.control.mef_enabled = 1;
-    if (any_ppf)
-        ot.control.ppf_enabled = 1;
-    const rb_control_options *c = &ot.control;
-    const char *unit = a->objective == RB_TUNE_DECAY ? " 1/s" : "";
+    return ot;
+}
+
+/* The report's first part: the problem (model, objective, algorithm, bounds). */
+static void print_problem(const tune_args *a, const model_args *m, const rb_sim_options *ot, const rb_tune *t)
+{
+    const rb_control_options *c = &ot->control;
     printf("rotbeam tune: %d gain%s at %d speed%s (%s rad/s)\n", a->ngains, a->ngains > 1 ? "s" : "",
            a->nspeeds, a->nspeeds > 1 ? "s" : "", a->speeds_text);
-    printf("model: %s, %d elements; PPF %s", model_args_type_name(ot.model), m.params.elements,
+    printf("model: %s, %d elements; PPF %s", model_args_type_name(ot->model), m->params.elements,
            c->ppf_enabled ? "on" : "off");
     if (c->ppf_enabled)
         printf(" (filter %g rad/s, damping %g, patch 0 .. %g m)", c->ppf_frequency, c->ppf_damping,
@@ -473,64 +482,93 @@ static int tune(tune_args *a)
                                                     : "");
     }
     printf("\n");
-    printf("tuned gains (start %d of %d, NLopt %s; %d evaluations in all):\n", best.start + 1, a->starts,
-           best.nlopt_result_name, best.evaluations);
-    print_gain_row("tuned", a, best.gains);
-    print_gain_row("model's gains", a, own);
+}
+
+/* The report's second part: the gains, the objective per speed, the verdict and the edge check. */
+static void print_outcome(const tune_args *a, const tune_outcome *r)
+{
+    const char *unit = a->objective == RB_TUNE_DECAY ? " 1/s" : "";
+    const char *what = a->objective == RB_TUNE_DECAY ? "decay" : "zeta";
+    printf("tuned gains (start %d of %d, NLopt %s; %d evaluations in all):\n", r->best.start + 1, a->starts,
+           r->best.nlopt_result_name, r->best.evaluations);
+    print_gain_row("tuned", a, r->best.gains);
+    print_gain_row("model's gains", a, r->own);
     printf("objective (%s): tuned %.6g%s, model's gains %.6g%s\n", rb_tune_objective_name(a->objective),
-           et.objective, unit, em.objective, unit);
+           r->et.objective, unit, r->em.objective, unit);
     printf("\n");
     printf("  %13s | %-37s | %-37s\n", "", "tuned gains", "model's gains");
-    printf("  %13s | %10s %12s %12s  | %10s %12s %12s\n", "speed [rad/s]",
-           a->objective == RB_TUNE_DECAY ? "decay" : "zeta", "at [rad/s]", "verdict",
-           a->objective == RB_TUNE_DECAY ? "decay" : "zeta", "at [rad/s]", "verdict");
+    printf("  %13s | %10s %12s %12s  | %10s %12s %12s\n", "speed [rad/s]", what, "at [rad/s]", "verdict", what,
+           "at [rad/s]", "verdict");
     for (int s = 0; s < a->nspeeds; s++) {
-        const double ft = a->objective == RB_TUNE_DECAY ? ev_t[s].decay : ev_t[s].damping;
-        const double fm = a->objective == RB_TUNE_DECAY ? ev_m[s].decay : ev_m[s].damping;
-        printf("  %13g | %10.4g %12.5g %12s  | %10.4g %12.5g %12s\n", a->speeds[s], ft + 0.0, ev_t[s].frequency,
-               rb_verdict_name(ev_t[s].verdict), fm + 0.0, ev_m[s].frequency, rb_verdict_name(ev_m[s].verdict));
+        const rb_tune_speed_eval *t = &r->ev_t[s], *m = &r->ev_m[s];
+        const double ft = a->objective == RB_TUNE_DECAY ? t->decay : t->damping;
+        const double fm = a->objective == RB_TUNE_DECAY ? m->decay : m->damping;
+        printf("  %13g | %10.4g %12.5g %12s  | %10.4g %12.5g %12s\n", a->speeds[s], ft + 0.0, t->frequency,
+               rb_verdict_name(t->verdict), fm + 0.0, m->frequency, rb_verdict_name(m->verdict));
     }
     printf("  (zeta/decay: of the least damped of the %d lowest non-rigid eigenvalues; 'marginal':\n"
            "  eigenvalues on the imaginary axis, e.g. undamped high modes or the rigid hub)\n",
            a->modes);
     printf("verdict with the tuned gains: %s at every speed\n",
-           et.verdict == RB_STABLE ? "stable" : "not unstable (stable or marginal)");
-    if (edge < RB_TUNE_EDGE_SEPARATION)
+           r->et.verdict == RB_STABLE ? "stable" : "not unstable (stable or marginal)");
+    if (r->edge < RB_TUNE_EDGE_SEPARATION)
         printf("fragile design: at %g rad/s two judged closed-loop eigenvalues nearly coincide (relative "
                "separation %.3g < %g): the optimum sits where two roots merge, and the damping there changes "
                "like the square root of a gain change\n",
-               edge_speed, edge, RB_TUNE_EDGE_SEPARATION);
+               r->edge_speed, r->edge, RB_TUNE_EDGE_SEPARATION);
     else
         printf("edge check: no two judged eigenvalues closer than %.3g relative (a merger of two roots, "
                "a fragile optimum, is reported below %g)\n",
-               edge, RB_TUNE_EDGE_SEPARATION);
+               r->edge, RB_TUNE_EDGE_SEPARATION);
+}
 
-    if (file) {
-        for (int k = 0; k < a->ngains; k++) {
-            switch (a->gain[k]) {
-            case RB_TUNE_MEF_G1: ot.control.mef_g1 = best.gains[k]; break;
-            case RB_TUNE_MEF_G2: ot.control.mef_g2 = best.gains[k]; break;
-            case RB_TUNE_MEF_G3: ot.control.mef_g3 = best.gains[k]; break;
-            case RB_TUNE_PPF_GAIN: ot.control.ppf_gain = best.gains[k]; break;
-            }
+/* -o: the model with the tuned gains, committed. 0, or an exit status (reported). */
+static int write_tuned(const tune_args *a, job *j, atomic_file *file, rb_sim_options ot, const double *gains)
+{
+    int rc;
+    for (int k = 0; k < a->ngains; k++) {
+        switch (a->gain[k]) {
+        case RB_TUNE_MEF_G1: ot.control.mef_g1 = gains[k]; break;
+        case RB_TUNE_MEF_G2: ot.control.mef_g2 = gains[k]; break;
+        case RB_TUNE_MEF_G3: ot.control.mef_g3 = gains[k]; break;
+        case RB_TUNE_PPF_GAIN: ot.control.ppf_gain = gains[k]; break;
         }
-        write_model(atomic_file_stream(file), a, &m, &ot);
-        if ((rc = outputs_commit(&outs)) != 0)
-            goto done;
-        printf("wrote %s\n", a->output);
     }
-    rc = cli_flush_stdout();
-    goto done;
-lib_fail:
-    rc = cli_fail_lib(st, &err);
-done:
-    outputs_abort(&outs);
-    free(jobs);
-    free(ev_t);
-    free(ev_m);
-    rb_tune_destroy(t);
-    model_args_release(&m);
+    write_model(atomic_file_stream(file), a, &j->m, &ot);
+    if ((rc = job_commit(j)) == 0)
+        printf("wrote %s\n", a->output);
     return rc;
+}
+
+/* The model, the output (checked before the work), the starts, the evaluation, the report, -o. */
+static int tune(tune_args *a)
+{
+    rb_error err = {RB_OK, ""};
+    rb_status st;
+    rb_tune *t = NULL;
+    atomic_file *file = NULL;
+    tune_outcome r;
+    int rc;
+    job j;
+
+    memset(&r, 0, sizeof r);
+    if ((rc = job_start(&j, "tune", &a->cmd, 1)) < 0 &&
+        (!a->output || (file = job_open(&j, "-o", a->output, NULL, &rc)))) {
+        if ((st = make_tuner(a, &j.m, &t, &err)) != RB_OK)
+            rc = cli_fail_lib(st, &err);
+        else if ((rc = run_starts(a, t, &r.best)) == 0 && (rc = evaluate(a, &j.m, t, &r)) == 0) {
+            const rb_sim_options ot = tuned_controllers(a, &j.m);
+            print_problem(a, &j.m, &ot, t);
+            print_outcome(a, &r);
+            rc = file ? write_tuned(a, &j, file, ot, r.best.gains) : 0;
+            if (rc == 0)
+                rc = cli_flush_stdout();
+        }
+    }
+    free(r.ev_t);
+    free(r.ev_m);
+    rb_tune_destroy(t);
+    return job_end(&j, rc);
 }
 
 static void init(tune_args *a)

@@ -6,33 +6,16 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "job.h"
 #include "model_args.h"
 #include "plot_locus.h"
 #include "table_out.h"
 
 static rb_status at_speed(void *user, double value, rb_params *p, rb_sim_options *o, rb_error *err)
 {
-    const cmdline *cmd = user;
-    const char **sets = malloc((size_t)(cmd->sets.n + 1) * sizeof *sets);
     char speed[64];
-    if (!sets) {
-        err->status = RB_ERR_NOMEM;
-        snprintf(err->message, sizeof err->message, "out of memory");
-        return RB_ERR_NOMEM;
-    }
-    for (int k = 0; k < cmd->sets.n; k++) sets[k] = cmd->sets.item[k];
     snprintf(speed, sizeof speed, "motion.speed=%.17g", value);
-    sets[cmd->sets.n] = speed;
-    model_args m;
-    rb_status st = model_args_load(&m, cmd->model_path, sets, cmd->sets.n + 1, err);
-    free(sets);
-    if (st != RB_OK) return st;
-    *p = m.params;
-    *o = m.options;
-    o->torque_t = o->torque_v = NULL; /* the table belongs to m; a linearisation does not use it */
-    o->torque_n = 0;
-    model_args_release(&m);
-    return RB_OK;
+    return job_params_with(user, speed, p, o, err);
 }
 
 static int write_table(const rb_locus *l, atomic_file *file)
@@ -56,47 +39,53 @@ static int write_table(const rb_locus *l, atomic_file *file)
                                   {"frequency_rad_s", .num = c[2]}, {"damping_ratio", .num = c[3]},
                                   {"re", .num = c[4]}};
     if (!ok) rc = cli_fail("out of memory");
-    else if (file ? table_write(file, cols, 5, rows, why, sizeof why) != 0 : table_write_csv(stdout, cols, 5, rows) != 0)
-        rc = file ? cli_fail("%s", why) : cli_fail("cannot write to standard output");
+    else if (table_write(file, cols, 5, rows, why, sizeof why) != 0)
+        rc = cli_fail("%s", why);
     for (int k = 0; k < 5; k++) free(c[k]);
     return rc;
 }
 
-int modes_damping_run(const cmdline *cmd, const double *speeds, int n, int count, const char *output,
-                      const char *plot)
+/* The locus over the speeds, written to the table and the plot (NULL: none). 0, or an exit status (reported). */
+static int compute_and_write(const cmdline *cmd, const double *speeds, int n, int count, atomic_file *file,
+                             atomic_file *pf)
 {
     rb_error err = {RB_OK, ""};
     rb_locus *l = NULL;
-    atomic_file *file = NULL, *pf = NULL;
     char why[512];
     int rc = CLI_EXIT_FAILURE;
-    if (plot && plot_check_driver(plot_format_of(plot), why, sizeof why) != 0) return cli_fail("%s", why);
-    for (int j = 1; j < n; j++)
-        if (!(speeds[j] > speeds[j - 1]))
-            return cli_usage_error("modes", "--damping needs strictly increasing speeds (%g after %g)", speeds[j],
-                                   speeds[j - 1]);
-    if (n < 2) return cli_usage_error("modes", "--damping needs at least 2 speeds");
-    if (count > 64) return cli_usage_error("modes", "--damping follows at most 64 modes (--count %d)", count);
     rb_status st = rb_locus_compute(at_speed, (void *)cmd, speeds, n, count, &l, &err);
     if (st != RB_OK) return cli_fail_lib(st, &err);
-    if (output && strcmp(output, "-") != 0 && !(file = atomic_file_open(output, why, sizeof why))) {
-        cli_fail("%s", why);
-        goto done;
-    }
-    if (plot && !(pf = atomic_file_open(plot, why, sizeof why))) {
-        cli_fail("%s", why);
-        goto done;
-    }
     if (write_table(l, file) != 0) goto done;
     if (pf && plot_locus_damping(pf, l, "hub speed [rad/s]", "Closed-loop damping of the lowest modes against speed",
                                  why, sizeof why) != 0) {
         cli_fail("%s", why);
         goto done;
     }
-    if (cli_commit(&pf) == 0 && cli_commit(&file) == 0 && cli_flush_stdout() == 0) rc = CLI_EXIT_OK;
+    rc = 0;
 done:
-    atomic_file_abort(pf);
-    atomic_file_abort(file);
     rb_locus_destroy(l);
     return rc;
+}
+
+int modes_damping_run(const cmdline *cmd, const double *speeds, int n, int count, const char *output,
+                      const char *plot)
+{
+    atomic_file *file = NULL, *pf = NULL;
+    char why[512], first[64];
+    int rc;
+    job j;
+    if (plot && plot_check_driver(plot_format_of(plot), why, sizeof why) != 0) return cli_fail("%s", why);
+    for (int k = 1; k < n; k++)
+        if (!(speeds[k] > speeds[k - 1]))
+            return cli_usage_error("modes", "--damping needs strictly increasing speeds (%g after %g)", speeds[k],
+                                   speeds[k - 1]);
+    if (n < 2) return cli_usage_error("modes", "--damping needs at least 2 speeds");
+    if (count > 64) return cli_usage_error("modes", "--damping follows at most 64 modes (--count %d)", count);
+    snprintf(first, sizeof first, "motion.speed=%.17g", speeds[0]);
+    if ((rc = job_start(&j, "modes", cmd, 0)) < 0 && (rc = job_inputs_at(&j, cmd, first)) < 0 &&
+        (file = job_open(&j, "-o", output ? output : "-", NULL, &rc)) &&
+        (!plot || (pf = job_open(&j, "--plot", plot, NULL, &rc))) &&
+        (rc = compute_and_write(cmd, speeds, n, count, file, pf)) == 0)
+        rc = job_commit(&j);
+    return job_end(&j, rc);
 }

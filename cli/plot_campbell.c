@@ -362,11 +362,19 @@ static void draw(const diagram *d, PLFLT *x, PLFLT *y)
 }
 
 /* Reads the points out of c into plotted units (the unit of o, 10^exp of it on a linear axis). */
-static int collect(const rb_campbell *c, const plot_campbell_options *o, diagram *d, char *err, size_t errsz)
+/* The data's range: speeds [smin, smax], frequencies [wmin, wmax] (plotted units). */
+typedef struct data_range {
+    double smin, smax, wmin, wmax;
+} data_range;
+
+/* Every finite mode point (positive ones on a log axis) into d->pts, sorted by branch and speed. */
+static int collect_points(const rb_campbell *c, const plot_campbell_options *o, diagram *d, data_range *r,
+                          char *err, size_t errsz)
 {
     int ns = rb_campbell_speed_count(c), nm = rb_campbell_mode_count(c);
-    double smin = INFINITY, smax = -INFINITY, wmax = 0, wmin = INFINITY, f = o->per_rad_s;
+    double f = o->per_rad_s;
 
+    *r = (data_range){INFINITY, -INFINITY, INFINITY, 0};
     d->nspeeds = ns;
     d->npts = 0;
     d->pts = ns > 0 && nm > 0 ? malloc((size_t)ns * (size_t)nm * sizeof *d->pts) : NULL;
@@ -383,12 +391,12 @@ static int collect(const rb_campbell *c, const plot_campbell_options *o, diagram
                          is + 1, rb_status_text(st));
                 return -1;
             }
-            smin = fmin(smin, f * mp.speed);
-            smax = fmax(smax, f * mp.speed);
+            r->smin = fmin(r->smin, f * mp.speed);
+            r->smax = fmax(r->smax, f * mp.speed);
             if (!isfinite(mp.omega) || (d->log_y && !(mp.omega > 0)))
                 continue;
-            wmax = fmax(wmax, f * mp.omega);
-            wmin = fmin(wmin, f * mp.omega);
+            r->wmax = fmax(r->wmax, f * mp.omega);
+            r->wmin = fmin(r->wmin, f * mp.omega);
             d->pts[d->npts++] = (point){mp.branch, is, mp.ambiguous != 0, f * mp.speed, f * mp.omega};
             if (mp.branch > d->nbranches)
                 d->nbranches = mp.branch;
@@ -396,21 +404,27 @@ static int collect(const rb_campbell *c, const plot_campbell_options *o, diagram
         }
     }
     qsort(d->pts, d->npts, sizeof *d->pts, by_branch_then_speed);
+    return 0;
+}
 
-    if (smax > smin) {
-        d->xmin = smin;
-        d->xmax = smax;
+/* The axes' ranges (the data's, or the window asked for) and their powers of ten; the points
+   scaled to them. */
+static void set_axes(const plot_campbell_options *o, const data_range *r, diagram *d)
+{
+    if (r->smax > r->smin) {
+        d->xmin = r->smin;
+        d->xmax = r->smax;
     } else { /* one speed: a window around it */
-        double half = fmax(1.0, 0.1 * smin);
-        d->xmin = fmax(0.0, smin - half);
-        d->xmax = smin + half;
+        double half = fmax(1.0, 0.1 * r->smin);
+        d->xmin = fmax(0.0, r->smin - half);
+        d->xmax = r->smin + half;
     }
     if (d->log_y) {
-        d->ymin = wmin < INFINITY ? wmin / 1.3 : 0.1;
-        d->ymax = wmax > 0 ? 1.3 * wmax : 1.0;
+        d->ymin = r->wmin < INFINITY ? r->wmin / 1.3 : 0.1;
+        d->ymax = r->wmax > 0 ? 1.3 * r->wmax : 1.0;
     } else {
         d->ymin = 0.0;
-        d->ymax = wmax > 0 ? 1.06 * wmax : 1.0;
+        d->ymax = r->wmax > 0 ? 1.06 * r->wmax : 1.0;
     }
     if (isfinite(o->fmin)) d->ymin = o->fmin;
     if (isfinite(o->fmax)) d->ymax = o->fmax;
@@ -427,8 +441,13 @@ static int collect(const rb_campbell *c, const plot_campbell_options *o, diagram
     d->xmax *= xs;
     d->ymin = d->log_y ? log10(d->ymin) : d->ymin * ys;
     d->ymax = d->log_y ? log10(d->ymax) : d->ymax * ys;
+}
 
+/* The crossings to mark, in plotted units. */
+static int collect_crossings(const plot_campbell_options *o, diagram *d, char *err, size_t errsz)
+{
     const int nx = rb_crossings_count(o->crossings);
+    double f = o->per_rad_s, xs = pow(10.0, -d->xexp), ys = pow(10.0, -d->yexp);
     d->cx = malloc((size_t)(nx ? nx : 1) * sizeof *d->cx);
     d->cy = malloc((size_t)(nx ? nx : 1) * sizeof *d->cy);
     if (!d->cx || !d->cy) {
@@ -442,6 +461,15 @@ static int collect(const rb_campbell *c, const plot_campbell_options *o, diagram
         d->cy[d->ncross++] = d->log_y ? log10(f * q.omega) : f * q.omega * ys;
     }
     return 0;
+}
+
+static int collect(const rb_campbell *c, const plot_campbell_options *o, diagram *d, char *err, size_t errsz)
+{
+    data_range r;
+    if (collect_points(c, o, d, &r, err, errsz) != 0)
+        return -1;
+    set_axes(o, &r, d);
+    return collect_crossings(o, d, err, errsz);
 }
 
 /* The harmonic lines and their labels. */

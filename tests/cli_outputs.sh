@@ -93,6 +93,18 @@ mkdir -p "$tmp/red"
 cp "$tmp/m.ini" "$tmp/red/A.csv"
 usage_error "reduce red/A.csv -o red" "is the model file" reduce "$tmp/red/A.csv" --modes 2 -o "$tmp/red"
 expect_eq "reduce -o DIR holding the model: model intact" "$(cat "$tmp/red/A.csv")" "$(cat "$tmp/m.orig")"
+# locus and modes --damping load one model per value: the tables of that model are inputs all the same
+usage_error "locus runs/p.ini -o runs/props.csv" "is the property table" locus "$tmp/runs/p.ini" \
+    --vary motion.speed=0.5,1 -o "$tmp/runs/props.csv"
+expect_eq "locus -o runs/props.csv: table intact" "$(cat "$tmp/runs/props.csv")" "$(cat "$data/sections_uniform.csv")"
+usage_error "locus runs/p.ini --plot runs/props.csv" "is the property table" locus "$tmp/runs/p.ini" \
+    --vary motion.speed=0.5,1 --plot "$tmp/runs/props.csv.png" -o "$tmp/runs/./props.csv"
+usage_error "modes runs/p.ini --damping -o runs/props.csv" "is the property table" modes "$tmp/runs/p.ini" \
+    --damping --speeds 0,1 --count 2 -o "$tmp/runs/props.csv"
+expect_eq "modes --damping -o runs/props.csv: table intact" "$(cat "$tmp/runs/props.csv")" \
+    "$(cat "$data/sections_uniform.csv")"
+usage_error "modes --damping -o x.csv --plot ./x.csv" "same file" modes --damping --speeds 0,1 --count 2 \
+    -o "$tmp/x2.svg" --plot "$tmp/./x2.svg"
 
 # stability -o -: the CSV on stdout
 run stability -o -
@@ -114,6 +126,34 @@ expect_absent "--plot in a missing directory: no CSV" "$tmp/ok.csv"
 run modes -o "$tmp/adir" --plot "$tmp/m.png"
 expect_rc "modes -o DIR" 1
 expect_absent "modes -o DIR: no plot" "$tmp/m.png"
+# freqresp, locus, reduce and modes --damping: each command line below loads its model, then its
+# work fails (a DC limit refused, a value out of range, too many modes): the output's mistake must
+# be the one reported, i.e. found before the work (no timing involved)
+run freqresp --set model.type=full --set motion.speed=1 --freqs 0,1 -o "$tmp/adir"
+expect_rc "freqresp -o DIR (before the work)" 1
+expect_err "freqresp -o DIR (before the work)" "is a directory"
+run freqresp --set model.type=full --set motion.speed=1 --freqs 0,1 --plot "$tmp/no_such_dir/f.png"
+expect_rc "freqresp --plot in a missing directory (before the work)" 1
+expect_err "freqresp --plot in a missing directory (before the work)" "no_such_dir/f.png': No such file or directory"
+run locus --vary ppf.patch_length=0.5,2 -o "$tmp/adir"
+expect_rc "locus -o DIR (before the work)" 1
+expect_err "locus -o DIR (before the work)" "is a directory"
+run locus --vary ppf.patch_length=0.5,2 --plot "$tmp/no_such_dir/l.png"
+expect_rc "locus --plot in a missing directory (before the work)" 1
+expect_err "locus --plot in a missing directory (before the work)" "no_such_dir/l.png': No such file or directory"
+echo "a file" >"$tmp/afile"
+run reduce --modes 50 --set mesh.elements=4 -o "$tmp/afile/red"
+expect_rc "reduce -o FILE/DIR (before the work)" 1
+expect_err "reduce -o FILE/DIR (before the work)" "cannot create directory '$tmp/afile': Not a directory"
+run reduce --modes 50 --set mesh.elements=4 -o "$tmp/no_such_dir/r.mat"
+expect_rc "reduce -o missing/x.mat (before the work)" 1
+expect_err "reduce -o missing/x.mat (before the work)" "No such file or directory"
+run reduce --modes 50 --set mesh.elements=4 -o "$tmp/rnew/sub"
+expect_rc "reduce, the work fails" 1
+expect_absent "reduce, the work fails: the directories it made are removed" "$tmp/rnew"
+run modes --damping --speeds 0,1 --count 64 --set mesh.elements=2 -o "$tmp/adir"
+expect_rc "modes --damping -o DIR (before the work)" 1
+expect_err "modes --damping -o DIR (before the work)" "is a directory"
 
 # ---- 12: full disk: a truncated plot is an error and nothing is committed ---------------------
 if [ -w /dev/full ]; then

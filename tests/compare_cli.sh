@@ -2,8 +2,8 @@
 # compare_cli.sh — does a refactoring change what the CLI does? Runs a fixed set of command lines
 # (the list below: every command, its options, its errors) with two rotbeam binaries and
 # compares, per command line: stdout, stderr, the exit status and every file it wrote (names and
-# bytes, PNG and SVG included: PLplot output is deterministic). Wall-clock times and thread
-# counts in the summary lines are masked; nothing else is.
+# bytes, PNG and SVG included: PLplot output is deterministic). Wall-clock times ("s wall",
+# "ms integrating", "in X s") and thread counts in the summary lines are masked; nothing else is.
 #
 # Usage: bash tests/compare_cli.sh OLD_ROTBEAM NEW_ROTBEAM [REPO_DIR] [-k]
 #   REPO_DIR: the checkout whose tests/data and examples the command lines read (default: the
@@ -220,6 +220,61 @@ tune --gains mef.g3 --speeds 1 --set mesh.elements=4 --starts 0
 tune --gains mef.g3 --speeds 1 --set mesh.elements=4 --xtol 2
 tune --gains mef.g3 --speeds 1 --set model.type=simplified --set mesh.elements=4 --starts 1 --max-evals 20 --set control.sample_time=0.01 --set ppf.enabled=true
 tune $E/paper_case2_4.5.ini --gains mef.g3 --speeds 4.5 --set mesh.elements=4 --starts 1 --max-evals 20 --seed 3
+freqresp --help
+freqresp
+freqresp --freqs 0.5:50:20 --log --set mesh.elements=4
+freqresp --freqs 0,1,2 --set mesh.elements=4 --to tip_deflection,hub_angle --from hub_torque
+freqresp --freqs 1:10:5 --set mesh.elements=4 -o fr.csv --plot fr.png
+freqresp --freqs 1:10:5 --set mesh.elements=4 -o fr.csv --plot fr.svg
+freqresp --freqs 1:10:5 --set mesh.elements=4 --set ppf.enabled=true --loop closed --from piezo_moment --to piezo_sensor
+freqresp --freqs 1:10:5 --set mesh.elements=4 --set ppf.enabled=true --set control.sample_time=0.01 --loop closed -o dfr.csv
+freqresp --freqs 0,1 --set model.type=full --set motion.speed=1 --set mesh.elements=4
+freqresp --freqs 2,1 --set mesh.elements=4
+freqresp --freqs 1:2:1
+freqresp --freqs 0:2:5 --log
+freqresp --freqs 1,2 --from nosuch
+freqresp --freqs 1,2 --to tip_deflection,tip_deflection
+freqresp --freqs 1,2 --loop half
+freqresp --freqs 1,2 -o same.png --plot same.png
+freqresp --freqs 1,2 --set mesh.elements=4 -o nodir/f.csv
+freqresp --freqs 1,2 --set mesh.elements=4 --plot f.gif
+locus --help
+locus
+locus --vary mef.g3 --set mesh.elements=4
+locus --vary mef.g3=3,1 --set mesh.elements=4
+locus --vary mef.g3=0:10:30 --set model.type=simplified --set mesh.elements=4 --set ppf.enabled=true --set mef.enabled=true --set mef.g1=90 --set mef.g2=30 --set motion.speed=0.3
+locus --vary mef.g3=0:10:30 --set model.type=simplified --set mesh.elements=4 --set ppf.enabled=true --set mef.enabled=true --set mef.g1=90 --set mef.g2=30 --set motion.speed=0.3 -o lo.csv --plot lo.png
+locus --vary mef.g3=0:10:30 --set model.type=simplified --set mesh.elements=4 --set ppf.enabled=true --set mef.enabled=true --set mef.g1=90 --set mef.g2=30 --set motion.speed=0.3 -o -
+locus --vary motion.speed=0.5,1,2 --set mesh.elements=4 --modes 2
+locus --vary ppf.patch_length=0.5,2 --set mesh.elements=4
+locus --vary motion.speed=0.5,1 --set mesh.elements=4 -o nodir/l.csv
+locus --vary motion.speed=0.5,1 --set mesh.elements=4 --modes 0
+reduce --help
+reduce
+reduce --modes 2 --set mesh.elements=4
+reduce --modes 2 --set mesh.elements=4 -o red
+reduce --modes 2 --set mesh.elements=4 --static --band 1:100 -o red
+reduce --modes 3 --set mesh.elements=4 --set model.type=full --set motion.speed=1 -o red
+reduce --modes 50 --set mesh.elements=4 -o red
+reduce --modes 2 --set mesh.elements=4 --band 5:1 -o red
+reduce --modes 2 --set mesh.elements=4 -o -
+reduce --modes 2 --set mesh.elements=4 -o nodir/red
+linearize -o plant/sub --set mesh.elements=3
+linearize -o nodir
+modes --damping --speeds 0,1,2 --count 2 --set mesh.elements=4
+modes --damping --speeds 0,1,2 --count 2 --set mesh.elements=4 -o damp.csv --plot damp.png
+modes --damping --speeds 0,1,2 --count 2 --set mesh.elements=4 --set ppf.enabled=true -o -
+modes --damping --speeds 1,0 --set mesh.elements=4
+modes --damping --speeds 0,1 --count 64 --set mesh.elements=2
+modes --speeds 0:1:3 --count 2 --set mesh.elements=6 --shapes shapes.csv --plot-shapes shapes.png
+modes --speeds 0:2:10 --count 3 --set mesh.elements=6 --harmonics 1,2 --crossings x.csv --plot c.png
+plot --help
+plot
+plot $D/torque_ramp.csv --y torque -o t.png
+plot $D/torque_ramp.csv $D/torque_short.csv --y torque -o t.svg --title Torques
+plot $D/torque_ramp.csv --y nosuch -o t.png
+plot $D/torque_ramp.csv --y torque
+plot $D/torque_text.csv --y torque -o t.png
 paper --help
 paper --bogus
 paper extra.ini extra2.ini
@@ -229,7 +284,7 @@ EOF
 n=0
 ndiff=0
 mask() { sed -E "s#$1#DIR#g" | sed -E 's/[0-9.e+-]+ s wall/X s wall/g; s/[0-9.e+-]+ cases\/s/X cases\/s/g;
-    s/[0-9]+ threads?/N threads/g; s/in [0-9.e+-]+ s\b/in X s/g'; }
+    s/[0-9]+ threads?/N threads/g; s/in [0-9.e+-]+ s\b/in X s/g; s/[0-9.e+-]+ ms integrating/X ms integrating/g'; }
 run_one() { # BINARY DIR WORDS...
     local bin=$1 dir=$2
     shift 2
