@@ -13,6 +13,7 @@
 #include "outputs.h"
 #include "cli.h"
 #include "cmdline.h"
+#include "job.h"
 #include "csv.h"
 #include "model_args.h"
 #include "modes_damping.h"
@@ -344,18 +345,17 @@ static void plot_title(char *buf, size_t n, const rb_modal_options *o, const rb_
 enum { OUT_CSV, OUT_PLOT, OUT_SHAPES, OUT_PLOT_SHAPES, OUT_CROSSINGS, OUT_POLY, N_OUT };
 
 /* Opens every output file before the work, so that a bad path fails at once; an output that is
- * the model file or another output (by device and inode) is refused (outputs.h). */
-static int open_outputs(const modes_args *a, const rb_model *model, outputs *outs, atomic_file **f)
+ * the model file, one of its tables or another output (by device and inode) is refused (outputs.h). */
+static int open_outputs(const modes_args *a, const rb_model *model, job *j, atomic_file **f)
 {
     static const char *const option[N_OUT] = {"-o", "--plot", "--shapes", "--plot-shapes",
                                               "--crossings", "--polynomials"};
     const char *path[N_OUT] = {a->output && strcmp(a->output, "-") ? a->output : NULL, a->plot, a->shapes,
                                a->plot_shapes, a->crossings, a->polynomials};
     int rc;
-    outputs_input(outs, "the model file", a->cmd.model_path);
-    outputs_input_tables(outs, model); /* beam.properties (and a torque table) are inputs too */
+    job_inputs_of(j, model); /* beam.properties (and a torque table) are inputs too */
     for (int i = 0; i < N_OUT; i++)
-        if (path[i] && !(f[i] = outputs_open(outs, option[i], path[i], NULL, &rc)))
+        if (path[i] && !(f[i] = job_open(j, option[i], path[i], NULL, &rc)))
             return rc;
     return 0;
 }
@@ -446,7 +446,7 @@ static int compute_and_write(modes_args *a)
     rb_campbell *campbell = NULL;
     rb_crossings *crossings = NULL;
     atomic_file *f[N_OUT] = {0};
-    outputs outs;
+    job j;
     FILE *mat_tmp = NULL;
     rb_params params;
     rb_error err = {RB_OK, ""};
@@ -461,8 +461,8 @@ static int compute_and_write(modes_args *a)
         return cli_fail("%s", why);
     if (a->plot_shapes && plot_check_driver(plot_format_of(a->plot_shapes), why, sizeof why) != 0)
         return cli_fail("%s", why);
-    outputs_init(&outs, "modes");
-    if (load_params(a, &model, &params) != 0 || (rc = open_outputs(a, model, &outs, f)) != 0) {
+    (void)job_start(&j, "modes", &a->cmd, 0); /* the model is loaded here: modes needs no run options */
+    if (load_params(a, &model, &params) != 0 || (rc = open_outputs(a, model, &j, f)) != 0) {
         rc = rc ? rc : CLI_EXIT_FAILURE;
         goto done;
     }
@@ -499,9 +499,9 @@ static int compute_and_write(modes_args *a)
     if (write_design(a, &params, campbell, f, &crossings) != 0 || draw_plots(a, &params, campbell, crossings, f) != 0)
         goto done;
     /* Everything is written: now the files appear, all together or none. */
-    rc = outputs_commit(&outs) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAILURE;
+    rc = job_commit(&j) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAILURE;
 done:
-    outputs_abort(&outs);
+    job_end(&j, rc);
     rb_crossings_destroy(crossings);
     if (mat_tmp)
         fclose(mat_tmp);

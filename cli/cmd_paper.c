@@ -22,6 +22,7 @@
 #include "atomic_file.h"
 #include "cli.h"
 #include "cmdline.h"
+#include "job.h"
 #include "dirs.h"
 #include "model_args.h"
 #include "outputs.h"
@@ -138,13 +139,16 @@ static char *join(const char *dir, const char *name)
 }
 
 /* Opens and abandons DIR/summary.csv and DIR/README.txt: a directory that cannot take the
- * files (or a name that is a directory) fails before the study. 0, or -1 (reported). */
-static int probe_outputs(const char *dir)
+ * files (or a name that is a directory, or one of the job's inputs) fails before the study. 0, or
+ * -1 (reported). */
+static int probe_outputs(const char *dir, const job *j)
 {
     static const char *const names[] = {"summary.csv", "README.txt"};
     outputs o;
     int rc = 0, why;
     outputs_init(&o, "paper");
+    for (int k = 0; k < j->out.ninputs; k++)
+        outputs_input(&o, j->out.input_what[k], j->out.input[k]);
     for (size_t k = 0; k < sizeof names / sizeof names[0] && rc == 0; k++) {
         char *path = join(dir, names[k]);
         if (!path)
@@ -510,24 +514,25 @@ static int study_run(paper_args *a)
     paper_study *s = calloc(1, sizeof *s);
     paper_job *jobs = calloc(RB_PAPER_MAX_SPEEDS * RB_PAPER_KINDS, sizeof *jobs);
     paper_times tm = {0};
-    made_dirs made = {NULL, 0};
     char why[1200];
     int rc = CLI_EXIT_FAILURE, incomplete = 0;
     struct timespec t1;
-    outputs outs;
+    job j;
 
-    outputs_init(&outs, "paper");
+    (void)job_start(&j, "paper", &a->cmd, 0); /* the model is a->model (execute) */
+    if (a->have_model)
+        job_inputs_of(&j, a->model.model);
     clock_gettime(CLOCK_MONOTONIC, &tm.t0);
     if (!s || !jobs) {
         cli_fail("out of memory");
         goto done;
     }
     /* Fail before the work when a figure cannot be made at all, or DIR cannot be. */
-    if (plot_check_driver(PLOT_FORMAT_PNG, why, sizeof why) != 0 || make_dirs(a->dir, &made, why, sizeof why) != 0) {
+    if (plot_check_driver(PLOT_FORMAT_PNG, why, sizeof why) != 0) {
         cli_fail("%s", why);
         goto done;
     }
-    if (probe_outputs(a->dir) != 0 || setup(s, a) != 0)
+    if (job_dir(&j, a->dir) >= 0 || probe_outputs(a->dir, &j) != 0 || setup(s, a) != 0)
         goto done;
     openblas_set_num_threads(1); /* the parallelism is over the speeds and the runs */
     s->show_progress = !a->quiet;
@@ -542,7 +547,7 @@ static int study_run(paper_args *a)
     printf("\n");
     fflush(stdout);
     /* Every file is written: then they appear, all together or none. */
-    if (write_files(&outs, a->dir, s) != 0 || outputs_commit(&outs) != 0)
+    if (write_files(&j.out, a->dir, s) != 0 || outputs_commit(&j.out) != 0)
         goto done;
     tm.out = progress_seconds_since(&t1);
     print_file_list(s, a->dir);
@@ -555,8 +560,7 @@ static int study_run(paper_args *a)
     else
         rc = CLI_EXIT_OK;
 done:
-    outputs_abort(&outs);
-    release_dirs(&made, rc != CLI_EXIT_OK);
+    job_end(&j, rc);
     if (s)
         rb_paper_destroy(s->lib);
     free(s);

@@ -16,6 +16,7 @@
 #include "atomic_file.h"
 #include "cli.h"
 #include "cmdline.h"
+#include "job.h"
 #include "csv.h"
 #include "model_args.h"
 #include "outputs.h"
@@ -378,9 +379,8 @@ static void warn_if_unstable(const rb_params *p, const rb_sim_options *o, int qu
 /* The state of one run of the command. */
 typedef struct sim_run {
     sim_args *a;
-    model_args m;
-    outputs out;
-    atomic_file *file, *plot; /* in out; NULL: stdout, no plot */
+    job j;                    /* the model, its inputs and the outputs */
+    atomic_file *file, *plot; /* in j; NULL: stdout, no plot */
     FILE *mat_tmp;            /* -o FILE.mat: the CSV rows, turned into MAT variables at the end */
     rb_sim_stats stats;
     rb_error err;
@@ -398,14 +398,11 @@ static int open_outputs(sim_run *r)
     char *partial;
     int rc = -1;
 
-    outputs_input(&r->out, "the model file", a->cmd.model_path);
-    outputs_input_sets(&r->out, a->cmd.sets.item, a->cmd.sets.n);
-    outputs_input_tables(&r->out, r->m.model); /* also the tables a model file names */
     r->w.out = stdout;
     if (!r->to_stdout) {
         if (!(partial = outputs_partial_name(a->output, table_is_mat(a->output))))
             return cli_fail("out of memory");
-        r->file = outputs_open(&r->out, "-o", a->output, partial, &rc);
+        r->file = outputs_open(&r->j.out, "-o", a->output, partial, &rc);
         free(partial);
         if (!r->file)
             return rc;
@@ -416,11 +413,11 @@ static int open_outputs(sim_run *r)
     if (a->plot) {
         if (!(partial = outputs_partial_name(a->plot, 1)))
             return cli_fail("out of memory");
-        r->plot = outputs_open(&r->out, "--plot", a->plot, partial, &rc);
+        r->plot = outputs_open(&r->j.out, "--plot", a->plot, partial, &rc);
         free(partial);
         if (!r->plot)
             return rc;
-        time_trace_init(&r->trace, floor(r->m.options.duration / r->m.options.step + 1e-9) + 2);
+        time_trace_init(&r->trace, floor(r->j.m.options.duration / r->j.m.options.step + 1e-9) + 2);
         r->w.trace = &r->trace;
     }
     return -1;
@@ -433,7 +430,7 @@ static rb_status run_simulation(sim_run *r, const struct timespec *start)
     sim_progress prog;
     rb_status st;
 
-    if ((st = rb_sim_create(&r->m.params, &r->m.options, &sim, &r->err)) != RB_OK)
+    if ((st = rb_sim_create(&r->j.m.params, &r->j.m.options, &sim, &r->err)) != RB_OK)
         return st;
     if (fputs(CSV_HEADER, r->w.out) < 0) {
         r->w.write_errno = errno ? errno : EIO;
@@ -444,7 +441,7 @@ static rb_status run_simulation(sim_run *r, const struct timespec *start)
     /* Not over rows that go to the same terminal. */
     prog.shown = !r->a->quiet && !(r->to_stdout && isatty(STDOUT_FILENO));
     r->w.last_flush = *start;
-    r->w.step = r->m.options.step;
+    r->w.step = r->j.m.options.step;
     atomic_file_catch_interrupts(1);
     st = rb_sim_run(sim, on_sample, &r->w, on_progress, &prog, &r->err);
     r->ran = 1;
@@ -469,13 +466,13 @@ static int keep_stopped(sim_run *r, rb_status st)
     int streamed = r->to_stdout || !atomic_file_replaces(r->file), kept;
 
     if (r->plot) { /* drawn below under its own partial name, if at all */
-        outputs_forget(&r->out, r->plot);
+        outputs_forget(&r->j.out, r->plot);
         atomic_file_abort(r->plot);
         r->plot = NULL;
     }
     if (r->mat_tmp && table_csv_to_mat(r->mat_tmp, r->file, why, sizeof why) != 0)
         cli_fail("%s", why); /* the partial MAT file is then empty */
-    kept = outputs_keep_partial(&r->out, where, sizeof where);
+    kept = outputs_keep_partial(&r->j.out, where, sizeof where);
     if (r->to_stdout)
         snprintf(where, sizeof where, "partial results on standard output");
     else if (streamed)
@@ -483,9 +480,9 @@ static int keep_stopped(sim_run *r, rb_status st)
     r->file = NULL;
     if (partial_plot && (kept || streamed) && r->w.rows > 0) {
         atomic_file *plot = atomic_file_open(partial_plot, why, sizeof why);
-        plot_time_info info = {title, r->m.options.duration, r->m.options.atol, 1,
+        plot_time_info info = {title, r->j.m.options.duration, r->j.m.options.atol, 1,
                                r->stats.t_reached};
-        plot_title(title, sizeof title, a->cmd.model_path, &r->m.options, &r->m.params);
+        plot_title(title, sizeof title, a->cmd.model_path, &r->j.m.options, &r->j.m.params);
         if (!plot || plot_time(plot, &r->trace, &info, why, sizeof why) != 0) {
             atomic_file_abort(plot);
             cli_fail("%s", why);
@@ -513,15 +510,15 @@ static int commit_complete(sim_run *r)
 {
     char why[512], title[256];
     if (r->plot) {
-        plot_time_info info = {title, r->m.options.duration, r->m.options.atol, 0, NAN};
-        plot_title(title, sizeof title, r->a->cmd.model_path, &r->m.options, &r->m.params);
+        plot_time_info info = {title, r->j.m.options.duration, r->j.m.options.atol, 0, NAN};
+        plot_title(title, sizeof title, r->a->cmd.model_path, &r->j.m.options, &r->j.m.params);
         if (plot_time(r->plot, &r->trace, &info, why, sizeof why) != 0)
             return cli_fail("%s", why);
     }
     if (r->mat_tmp && table_csv_to_mat(r->mat_tmp, r->file, why, sizeof why) != 0)
         return cli_fail("%s", why);
     /* Everything is written: now the files appear. */
-    return outputs_commit(&r->out) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAILURE;
+    return outputs_commit(&r->j.out) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAILURE;
 }
 
 static int simulate(sim_args *a)
@@ -536,25 +533,21 @@ static int simulate(sim_args *a)
     r.a = a;
     r.err = (rb_error){RB_OK, ""};
     r.to_stdout = !a->output || strcmp(a->output, "-") == 0;
-    outputs_init(&r.out, "simulate");
 
     /* Fail before the work when the plot cannot be made at all. */
     if (a->plot && plot_check_driver(a->plot_format, why, sizeof why) != 0)
         return cli_fail("%s", why);
-    /* options.torque_t/torque_v point into r.m.model: it is released only at the end. */
-    st = model_args_load(&r.m, a->cmd.model_path, a->cmd.sets.item, a->cmd.sets.n, &r.err);
-    if (st != RB_OK)
-        return cli_fail_lib(st, &r.err);
-    if ((rc = open_outputs(&r)) >= 0)
+    /* options.torque_t/torque_v point into r.j.m.model: it is released only at the end. */
+    if ((rc = job_start(&r.j, "simulate", &a->cmd, 1)) >= 0 || (rc = open_outputs(&r)) >= 0)
         goto done;
 
-    warn_if_unstable(&r.m.params, &r.m.options, a->quiet);
+    warn_if_unstable(&r.j.m.params, &r.j.m.options, a->quiet);
     clock_gettime(CLOCK_MONOTONIC, &start);
     st = run_simulation(&r, &start);
     stopped = st == RB_ERR_SOLVER || st == RB_ERR_NONFINITE ||
               (st == RB_ERR_CANCELLED && atomic_file_interrupted());
     if (!a->quiet && r.ran)
-        print_summary(&r.stats, stopped ? r.stats.t_reached : r.w.last_t, r.m.options.duration,
+        print_summary(&r.stats, stopped ? r.stats.t_reached : r.w.last_t, r.j.m.options.duration,
                       st == RB_OK, progress_seconds_since(&start), r.w.rows);
 
     if (r.w.write_errno)
@@ -570,11 +563,10 @@ static int simulate(sim_args *a)
     else
         rc = commit_complete(&r);
 done:
-    outputs_abort(&r.out);
+    job_end(&r.j, rc);
     if (r.mat_tmp)
         fclose(r.mat_tmp);
     time_trace_free(&r.trace);
-    model_args_release(&r.m);
     return rc;
 }
 

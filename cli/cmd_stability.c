@@ -13,6 +13,7 @@
 #include "outputs.h"
 #include "cli.h"
 #include "cmdline.h"
+#include "job.h"
 #include "csv.h"
 #include "model_args.h"
 
@@ -343,50 +344,33 @@ static int write_csv(FILE *out, const stability_result *r)
     return 0;
 }
 
+/* The model, the output (checked before the work), the eigenvalues, the report, the commit. */
 static int stability(const stability_args *a)
 {
-    model_args m;
     stability_result r;
     atomic_file *file = NULL;
-    outputs outs;
-    rb_error err = {RB_OK, ""};
-    rb_status st;
     int rc, csv_on_stdout = a->output && strcmp(a->output, "-") == 0;
+    job j;
 
     memset(&r, 0, sizeof r);
-    outputs_init(&outs, "stability");
-    st = model_args_load(&m, a->cmd.model_path, a->cmd.sets.item, a->cmd.sets.n, &err);
-    if (st != RB_OK)
-        return cli_fail_lib(st, &err);
-
-    /* Open the output before the work, so that a bad path fails at once. */
-    outputs_input(&outs, "the model file", a->cmd.model_path);
-    outputs_input_tables(&outs, m.model);
-    if (a->output && !(file = outputs_open(&outs, "-o", a->output, NULL, &rc)))
-        goto done;
-    if ((rc = compute(&m, a->modes, &r)) != 0)
-        goto done;
-
-    if (!csv_on_stdout) {
-        print_header(&m, r.n);
-        print_table(&r, a->all);
-        print_summary(&m, &r);
-        if ((rc = cli_flush_stdout()) != 0)
-            goto done;
-    }
-    if (file) {
+    if ((rc = job_start(&j, "stability", &a->cmd, 1)) < 0 &&
+        (!a->output || (file = job_open(&j, "-o", a->output, NULL, &rc))) && (rc = compute(&j.m, a->modes, &r)) == 0) {
+        if (!csv_on_stdout) {
+            print_header(&j.m, r.n);
+            print_table(&r, a->all);
+            print_summary(&j.m, &r);
+            rc = cli_flush_stdout();
+        }
         /* A failed write sets the stream's error flag, which the commit reports. */
-        (void)write_csv(atomic_file_stream(file), &r);
-        if ((rc = outputs_commit(&outs)) != 0)
-            goto done;
+        if (rc == 0 && file)
+            (void)write_csv(atomic_file_stream(file), &r);
+        if (rc == 0 && file)
+            rc = job_commit(&j);
+        if (rc == 0)
+            rc = r.verdict == RB_UNSTABLE ? CLI_EXIT_UNSTABLE : CLI_EXIT_OK;
     }
-    rc = r.verdict == RB_UNSTABLE ? CLI_EXIT_UNSTABLE : CLI_EXIT_OK;
-
-done:
-    outputs_abort(&outs);
     result_free(&r);
-    model_args_release(&m);
-    return rc;
+    return job_end(&j, rc);
 }
 
 static void release(stability_args *a) { cmdline_free(&a->cmd); }

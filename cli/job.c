@@ -26,6 +26,8 @@ int job_start(job *j, const char *command, const cmdline *c, int load_model)
     return -1;
 }
 
+void job_inputs_of(job *j, const rb_model *m) { outputs_input_tables(&j->out, m); }
+
 atomic_file *job_open(job *j, const char *option, const char *path, const char *partial, int *rc)
 {
     return outputs_open(&j->out, option, path, partial, rc);

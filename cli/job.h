@@ -41,6 +41,9 @@ typedef struct job {
  */
 int job_start(job *j, const char *command, const cmdline *c, int load_model);
 
+/** Records the tables the model m read as inputs (for a command that loads its model itself). */
+void job_inputs_of(job *j, const rb_model *m);
+
 /**
  * For a command that loads one model per value (locus, modes --damping): records as inputs the
  * tables of the model of c with `assignment` ("KEY=VALUE") applied after the --set list. Returns
