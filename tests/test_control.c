@@ -248,15 +248,17 @@ static void test_root_torque_identity(void **state)
     w[d->oa] = 0.0; /* hub momentarily at rest (accelerating under the torque) */
     /* consistent accelerations */
     rb_bordered *M = rb_bordered_create(d->nb, d->kd, d->has_hub);
-    rb_dyn_residual(d, 0.0, q, w, a, r, NULL);
-    rb_dyn_partials(d, 0.0, q, w, a, 0, 0, 1, M);
+    rb_dyn_work *ws = rb_dyn_work_create(d);
+    assert_non_null(ws);
+    rb_dyn_residual(d, 0.0, q, w, a, NULL, r, NULL, ws);
+    rb_dyn_partials(d, 0.0, q, w, a, 0, 0, 1, M, ws);
     for (int i = 0; i < N; i++) r[i] = -r[i];
     rb_dyn_to_band(d, r, rb);
     assert_int_equal(rb_bordered_factor(M), 0);
     assert_int_equal(rb_bordered_solve(M, rb), 0);
     rb_dyn_from_band(d, rb, a);
     double S0, M0;
-    rb_dyn_root_forces(d, 0.0, q, w, a, &S0, &M0);
+    rb_dyn_root_forces(d, 0.0, q, w, a, NULL, &S0, &M0);
     double cv = 0, scale = 0;
     for (int i = 0; i < fe->nv; i++) {
         cv += fe->Cv[i] * a[d->ov + i];
@@ -268,14 +270,14 @@ static void test_root_torque_identity(void **state)
     const double W = 2.0;
     w[d->oa] = W;
     for (int i = 0; i < N; i++) a[i] = 0;
-    rb_dyn_residual(d, 0.0, q, w, a, r, NULL);
-    rb_dyn_partials(d, 0.0, q, w, a, 0, 0, 1, M);
+    rb_dyn_residual(d, 0.0, q, w, a, NULL, r, NULL, ws);
+    rb_dyn_partials(d, 0.0, q, w, a, 0, 0, 1, M, ws);
     for (int i = 0; i < N; i++) r[i] = -r[i];
     rb_dyn_to_band(d, r, rb);
     assert_int_equal(rb_bordered_factor(M), 0);
     assert_int_equal(rb_bordered_solve(M, rb), 0);
     rb_dyn_from_band(d, rb, a);
-    rb_dyn_root_forces(d, 0.0, q, w, a, &S0, &M0);
+    rb_dyn_root_forces(d, 0.0, q, w, a, NULL, &S0, &M0);
     double cva = 0, cvq = 0;
     scale = 0;
     for (int i = 0; i < fe->nv; i++) {
@@ -287,6 +289,7 @@ static void test_root_torque_identity(void **state)
     if (!(fabs(lhs2 - (cva - W * W * cvq)) < 1e-12 * (scale + fabs(fe->Ib * a[d->oa]))))
         fail_msg("spinning: lhs %.15g, C_v (v'' - W^2 v) %.15g", lhs2, cva - W * W * cvq);
     rb_bordered_destroy(M);
+    rb_dyn_work_destroy(ws);
     rb_dyn_destroy(d);
     rb_fe_destroy(fe);
 }

@@ -152,15 +152,17 @@ static void check_partials(const rb_dyn *d, const char *what)
     }
     const double t = 1.3;
     rb_bordered *S = rb_bordered_create(d->nb, d->kd, d->has_hub);
+    rb_dyn_work *ws = rb_dyn_work_create(d);
+    assert_non_null(ws);
     for (int which = 0; which < 3; which++) {
-        rb_dyn_partials(d, t, q, w, a, which == 0, which == 1, which == 2, S);
+        rb_dyn_partials(d, t, q, w, a, which == 0, which == 1, which == 2, S, ws);
         for (int j = 0; j < N; j++) {
             double *z = which == 0 ? q : which == 1 ? w : a;
             const double h = 1e-6 * fmax(1.0, fabs(z[j])), keep = z[j];
             z[j] = keep + h;
-            rb_dyn_residual(d, t, q, w, a, r1, NULL);
+            rb_dyn_residual(d, t, q, w, a, NULL, r1, NULL, ws);
             z[j] = keep - h;
-            rb_dyn_residual(d, t, q, w, a, r0, NULL);
+            rb_dyn_residual(d, t, q, w, a, NULL, r0, NULL, ws);
             z[j] = keep;
             for (int i = 0; i < N; i++) x[i] = i == j;
             rb_dyn_to_band(d, x, xb);
@@ -174,6 +176,7 @@ static void check_partials(const rb_dyn *d, const char *what)
         }
     }
     rb_bordered_destroy(S);
+    rb_dyn_work_destroy(ws);
 }
 
 static void test_jacobian_against_differences(void **state)
@@ -220,6 +223,80 @@ static void test_jacobian_against_differences(void **state)
     rb_fe_destroy(fe);
 }
 
+/* R(t, q, w, a; u) is a pure function: the model is not written, the workspace carries nothing
+   from one call to the next (one filled with NaN gives the same bits), and the held inputs of a
+   digital controller enter only as -tau in the hub row and -M_a in the row of theta(l_p) */
+static void test_residual_is_pure(void **state)
+{
+    (void)state;
+    rb_params p;
+    rb_params_default(&p);
+    p.elements = 5;
+    p.mesh_node = 0.4 * p.beam.length;
+    rb_fe *fe = NULL;
+    assert_int_equal(rb_fe_create(&p, &fe, NULL), RB_OK);
+    rb_sim_options o;
+    rb_sim_options_default(&o);
+    o.profile = RB_MOTION_SPINUP;
+    o.control.ppf_enabled = o.control.mef_enabled = 1;
+    o.control.ppf_patch_length = p.mesh_node;
+    o.control.mef_g1 = o.control.mef_g2 = o.control.mef_g3 = 1.0;
+    o.control.sample_time = 1e-3;
+    rb_dyn *d = NULL;
+    assert_int_equal(rb_dyn_create(fe, &o, &d, NULL), RB_OK);
+    assert_true(d->sampled && d->has_hub && d->N <= 40);
+    const int N = d->N;
+    double q[40], w[40], a[40], r0[40], r1[40], r2[40], e0 = 0, e1 = 0, h0 = 0, h1 = 0;
+    for (int i = 0; i < N; i++) {
+        q[i] = 1e-2 * sin(i + 0.3);
+        w[i] = 0.2 * cos(1.5 * i);
+        a[i] = 0.4 * sin(2.0 * i + 1.0);
+    }
+    rb_dyn copy;
+    memcpy(&copy, d, sizeof copy);
+    const size_t nab = (size_t)d->D->n * (size_t)(d->D->kd + 1);
+    double *Dab = malloc(nab * sizeof *Dab);
+    assert_non_null(Dab);
+    memcpy(Dab, d->D->ab, nab * sizeof *Dab);
+    rb_dyn_work *w1 = rb_dyn_work_create(d), *w2 = rb_dyn_work_create(d);
+    assert_non_null(w1);
+    assert_non_null(w2);
+    const int nw = (fe->nv > fe->nu ? fe->nv : fe->nu) + 1;
+    for (int i = 0; i < nw; i++) w2->t1[i] = w2->t2[i] = w2->t3[i] = w2->t4[i] = NAN;
+    rb_bordered *S1 = rb_bordered_create(d->nb, d->kd, d->has_hub), *S2 = rb_bordered_create(d->nb, d->kd, d->has_hub);
+    const double t = 0.7;
+    rb_dyn_residual(d, t, q, w, a, NULL, r0, NULL, w1);
+    rb_dyn_residual(d, t, q, w, a, NULL, r1, NULL, w2);
+    rb_dyn_partials(d, t, q, w, a, 1.0, 0.5, 0.25, S1, w1);
+    for (int i = 0; i < nw; i++) w2->t1[i] = w2->t2[i] = w2->t3[i] = w2->t4[i] = NAN;
+    rb_dyn_partials(d, t, q, w, a, 1.0, 0.5, 0.25, S2, w2);
+    rb_dyn_energy(d, t, q, w, &e0, &h0, w1);
+    for (int i = 0; i < nw; i++) w2->t1[i] = w2->t2[i] = w2->t3[i] = w2->t4[i] = NAN;
+    rb_dyn_energy(d, t, q, w, &e1, &h1, w2);
+    assert_memory_equal(r0, r1, (size_t)N * sizeof *r0);
+    assert_memory_equal(S1->ab, S2->ab, (size_t)S1->nb * (size_t)S1->ldab * sizeof *S1->ab);
+    assert_memory_equal(S1->row, S2->row, (size_t)S1->nb * sizeof *S1->row);
+    assert_memory_equal(S1->col, S2->col, (size_t)S1->nb * sizeof *S1->col);
+    assert_true(S1->corner == S2->corner && e0 == e1 && h0 == h1);
+    assert_memory_equal(&copy, d, sizeof copy);
+    assert_memory_equal(Dab, d->D->ab, nab * sizeof *Dab);
+    const rb_dyn_held u = {2.5, -0.75};
+    rb_dyn_residual(d, t, q, w, a, &u, r2, NULL, w1);
+    for (int i = 0; i < N; i++) {
+        const double want = i == d->oa ? -u.tau : i == d->itp ? -u.moment : 0.0;
+        if (!(fabs(r2[i] - r0[i] - want) <= 1e-13 * (1.0 + fabs(r0[i]))))
+            fail_msg("row %d: R(u) - R(0) = %.17g, expected %g", i, r2[i] - r0[i], want);
+    }
+    rb_bordered_destroy(S1);
+    rb_bordered_destroy(S2);
+    rb_dyn_work_destroy(w1);
+    rb_dyn_work_destroy(w2);
+    rb_dyn_work_destroy(NULL);
+    free(Dab);
+    rb_dyn_destroy(d);
+    rb_fe_destroy(fe);
+}
+
 /* ---- statics and reactions --------------------------------------------------------------- */
 
 static void test_static_pluck_shape(void **state)
@@ -250,7 +327,7 @@ static void test_static_pluck_shape(void **state)
     /* released from rest: reactions of the static tip force P = 3 EI d / L^3 */
     for (int i = 0; i < d->N; i++) a[i] = 0.0;
     double S0, M0;
-    rb_dyn_root_forces(d, 0.0, q, w, a, &S0, &M0);
+    rb_dyn_root_forces(d, 0.0, q, w, a, NULL, &S0, &M0);
     const double P = 3 * fe->EI * dtip / (L * L * L);
     assert_true(fabs(S0 + P) < 1e-12 * P);
     assert_true(fabs(M0 - P * L) < 1e-12 * P * L);
@@ -639,6 +716,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bordered_solver),
         cmocka_unit_test(test_jacobian_against_differences),
+        cmocka_unit_test(test_residual_is_pure),
         cmocka_unit_test(test_static_pluck_shape),
         cmocka_unit_test(test_free_hub_conservation),
         cmocka_unit_test(test_pluck_frequency_matches_modes),

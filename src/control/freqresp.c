@@ -125,14 +125,14 @@ static void output_rows(rb_freqresp *f, const double *q0, const double *w0, doub
     memcpy(w, w0, (size_t)N * sizeof *w);
     memset(a, 0, (size_t)N * sizeof *a);
     double S0, M0;
-    rb_dyn_root_forces(d, 0.0, q, w, a, &S0, &M0);
+    rb_dyn_root_forces(d, 0.0, q, w, a, NULL, &S0, &M0);
     const double base = S0 * f->fe->R - M0;
     for (int kind = 0; kind < 3; kind++)
         for (int j = 0; j < N; j++) {
             double *z = kind == 0 ? q : kind == 1 ? w : a;
             const double keep = z[j];
             z[j] = keep + 1.0;
-            rb_dyn_root_forces(d, 0.0, q, w, a, &S0, &M0);
+            rb_dyn_root_forces(d, 0.0, q, w, a, NULL, &S0, &M0);
             z[j] = keep;
             const int bj = d->has_hub && j == d->oa ? f->nb : d->band_of[j];
             f->C[kind][2 * nt + bj] = S0 * f->fe->R - M0 - base;
@@ -181,7 +181,8 @@ rb_status rb_freqresp_create(const rb_params *p, const rb_sim_options *o, rb_loo
         f->S[k] = rb_bordered_create(d->nb, d->kd, d->has_hub);
         f->C[k] = calloc((size_t)NY * f->nt, sizeof *f->C[k]);
     }
-    if (!q || !w || !a || !q0 || !w0 || !f->E || !f->S[0] || !f->S[1] || !f->S[2] || !f->C[0] || !f->C[1] ||
+    rb_dyn_work *ws = rb_dyn_work_create(d);
+    if (!q || !w || !a || !q0 || !w0 || !ws || !f->E || !f->S[0] || !f->S[1] || !f->S[2] || !f->C[0] || !f->C[1] ||
         !f->C[2]) {
         st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (frequency response, %d DOFs)", N);
         goto done;
@@ -190,7 +191,7 @@ rb_status rb_freqresp_create(const rb_params *p, const rb_sim_options *o, rb_loo
     if (st != RB_OK) goto done;
     memset(a, 0, (size_t)N * sizeof *a); /* the steady state has no accelerations */
     for (int k = 0; k < 3; k++)
-        rb_dyn_partials(d, 0.0, q0, w0, a, k == 0, k == 1, k == 2, f->S[k]);
+        rb_dyn_partials(d, 0.0, q0, w0, a, k == 0, k == 1, k == 2, f->S[k], ws);
     output_rows(f, q0, w0, q, w, a);
     if (loop == RB_LOOP_CLOSED && o->control.sample_time > 0) /* the digital loop (freqresp_sampled.c) */
         st = rb_sampled_fr_create(p, o, &f->sfr, err);
@@ -200,6 +201,7 @@ done:
     free(a);
     free(q0);
     free(w0);
+    rb_dyn_work_destroy(ws);
     if (st != RB_OK) {
         rb_freqresp_destroy(f);
         return st;

@@ -65,31 +65,28 @@ int rb_sampled_fr_order(const rb_sampled_fr *s) { return s ? s->nz : 0; }
 static void root_torque_rows(const sampled_loop *s, double *q, double *w, double *a, double *cq, double *cw,
                              double *ca, double *dh)
 {
-    rb_dyn *d = s->d;
+    const rb_dyn *d = s->d;
     const int N = s->N;
     const double R = s->l->fe->R;
     memcpy(q, s->l->q0, (size_t)N * sizeof *q);
     memcpy(w, s->l->w0, (size_t)N * sizeof *w);
     memset(a, 0, (size_t)N * sizeof *a);
     double S0, M0;
-    d->held_tau = d->held_moment = 0.0;
-    rb_dyn_root_forces(d, 0.0, q, w, a, &S0, &M0);
+    rb_dyn_root_forces(d, 0.0, q, w, a, NULL, &S0, &M0);
     const double base = S0 * R - M0;
     for (int kind = 0; kind < 3; kind++) {
         double *z = kind == 0 ? q : kind == 1 ? w : a, *c = kind == 0 ? cq : kind == 1 ? cw : ca;
         for (int j = 0; j < N; j++) {
             const double keep = z[j];
             z[j] = keep + 1.0;
-            rb_dyn_root_forces(d, 0.0, q, w, a, &S0, &M0);
+            rb_dyn_root_forces(d, 0.0, q, w, a, NULL, &S0, &M0);
             z[j] = keep;
             c[j] = S0 * R - M0 - base;
         }
     }
     for (int k = 0; k < s->nu; k++) {
-        if (k == s->it) d->held_tau = 1.0;
-        else d->held_moment = 1.0;
-        rb_dyn_root_forces(d, 0.0, q, w, a, &S0, &M0);
-        d->held_tau = d->held_moment = 0.0;
+        const rb_dyn_held unit = rb_sampled_unit_input(s, k);
+        rb_dyn_root_forces(d, 0.0, q, w, a, &unit, &S0, &M0);
         dh[k] = S0 * R - M0 - base;
     }
 }

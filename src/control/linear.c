@@ -83,7 +83,8 @@ rb_status rb_linear_create_ex(const rb_params *p, const rb_sim_options *o, int s
     double *e = malloc((size_t)N * sizeof *e), *eb = malloc((size_t)N * sizeof *eb);
     double *y = malloc((size_t)N * sizeof *y), *yb = malloc((size_t)N * sizeof *yb);
     rb_bordered *S = rb_bordered_create(l->d->nb, l->d->kd, l->d->has_hub);
-    if (!l->q0 || !l->w0 || !l->a0 || !l->A || !l->B || !l->M || !e || !eb || !y || !yb || !S) {
+    rb_dyn_work *ws = rb_dyn_work_create(l->d);
+    if (!l->q0 || !l->w0 || !l->a0 || !l->A || !l->B || !l->M || !e || !eb || !y || !yb || !S || !ws) {
         st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (linearisation, %d DOFs)", N);
         goto done;
     }
@@ -91,11 +92,11 @@ rb_status rb_linear_create_ex(const rb_params *p, const rb_sim_options *o, int s
     if (st != RB_OK) goto done;
     memset(l->a0, 0, (size_t)N * sizeof *l->a0); /* the steady state has no accelerations */
     const double *q = l->q0, *w = l->w0, *a = l->a0;
-    rb_dyn_partials(l->d, 0.0, q, w, a, 1.0, 0.0, 0.0, S);
+    rb_dyn_partials(l->d, 0.0, q, w, a, 1.0, 0.0, 0.0, S, ws);
     to_dense(l->d, S, l->A, e, eb, y, yb);
-    rb_dyn_partials(l->d, 0.0, q, w, a, 0.0, 1.0, 0.0, S);
+    rb_dyn_partials(l->d, 0.0, q, w, a, 0.0, 1.0, 0.0, S, ws);
     to_dense(l->d, S, l->B, e, eb, y, yb);
-    rb_dyn_partials(l->d, 0.0, q, w, a, 0.0, 0.0, 1.0, S);
+    rb_dyn_partials(l->d, 0.0, q, w, a, 0.0, 0.0, 1.0, S, ws);
     to_dense(l->d, S, l->M, e, eb, y, yb);
     l->hub_schur = NAN;
     if (l->d->has_hub) {
@@ -108,6 +109,7 @@ done:
     free(y);
     free(yb);
     rb_bordered_destroy(S);
+    rb_dyn_work_destroy(ws);
     if (st != RB_OK) {
         rb_linear_destroy(l);
         return st;

@@ -132,7 +132,7 @@ rb_status rb_plant_create(const rb_params *p, const rb_sim_options *o, rb_plant 
     memcpy(q, l->q0, (size_t)N * sizeof *q);
     memcpy(w, l->w0, (size_t)N * sizeof *w);
     double S0, M0;
-    rb_dyn_root_forces(d, 0.0, q, w, a, &S0, &M0);
+    rb_dyn_root_forces(d, 0.0, q, w, a, NULL, &S0, &M0);
     const double base = S0 * l->fe->R - M0;
     double *ca = cq; /* coefficients of a */
     for (int kind = 0; kind < 3; kind++)
@@ -140,7 +140,7 @@ rb_status rb_plant_create(const rb_params *p, const rb_sim_options *o, rb_plant 
             double *z = kind == 0 ? q : kind == 1 ? w : a;
             const double keep = z[j];
             z[j] = keep + 1.0;
-            rb_dyn_root_forces(d, 0.0, q, w, a, &S0, &M0);
+            rb_dyn_root_forces(d, 0.0, q, w, a, NULL, &S0, &M0);
             z[j] = keep;
             const double c = S0 * l->fe->R - M0 - base;
             if (kind < 2) pl->C[2 * nx + kind * N + j] += c;

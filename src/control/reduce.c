@@ -61,14 +61,14 @@ static void output_rows(const rb_linear *l, int itp, modal_basis *b, double *q, 
     memcpy(w, l->w0, (size_t)N * sizeof *w);
     memset(a, 0, (size_t)N * sizeof *a);
     double S0, M0;
-    rb_dyn_root_forces(d, 0.0, q, w, a, &S0, &M0);
+    rb_dyn_root_forces(d, 0.0, q, w, a, NULL, &S0, &M0);
     const double base = S0 * l->fe->R - M0;
     for (int kind = 0; kind < 3; kind++)
         for (int j = 0; j < N; j++) {
             double *z = kind == 0 ? q : kind == 1 ? w : a, *c = kind == 0 ? b->Cq : kind == 1 ? b->Cw : b->Ca;
             const double keep = z[j];
             z[j] = keep + 1.0;
-            rb_dyn_root_forces(d, 0.0, q, w, a, &S0, &M0);
+            rb_dyn_root_forces(d, 0.0, q, w, a, NULL, &S0, &M0);
             z[j] = keep;
             c[2 * N + j] = S0 * l->fe->R - M0 - base;
         }

@@ -10,7 +10,7 @@
 /* The pieces of the one-period map, in the order rb_sampled_loop_build builds them. */
 typedef struct sampled_loop {
     const rb_linear *l;
-    rb_dyn *d;
+    const rb_dyn *d;
     int N, n;          /* DOFs, plant states x = [q; w] */
     int it, im, nu;    /* input columns of the hub torque and the piezo moment (-1: off), inputs */
     int nf;            /* PPF filter states of the controller (0 or 2) */
@@ -36,6 +36,9 @@ typedef struct sampled_loop {
 rb_status rb_sampled_loop_build(sampled_loop *s, const rb_linear *l, const rb_control_options *c, double eps,
                                 const double *Ee, int ne, rb_error *err);
 void rb_sampled_loop_release(sampled_loop *s);
+
+/** The held inputs with input column k (s->it: the hub torque, s->im: the piezo moment) at 1. */
+rb_dyn_held rb_sampled_unit_input(const sampled_loop *s, int k);
 
 /** The closed-loop map Z (nz x nz row-major, zeroed by the caller) of the digital loop's state
     z_k = [x_k; xf_k; u_{k-1}; ...; u_{k-m-1}] (history block j at n + nf + (j - 1) nu). */

@@ -55,26 +55,32 @@ int rb_sampled_propagate(int n, int nu, const double *F, const double *G, double
     return 0;
 }
 
+rb_dyn_held rb_sampled_unit_input(const sampled_loop *s, int k)
+{
+    rb_dyn_held u = {0.0, 0.0};
+    if (k == s->it) u.tau = 1.0;
+    else if (k == s->im) u.moment = 1.0;
+    return u;
+}
+
 /* the residual's change per unit held input, E (N x nu; R is linear in the held inputs), then
    the ne exogenous columns Ee, and the first-order plant F, Gm (n x nw) from M^-1 [A B E] */
 static rb_status plant_with_inputs(sampled_loop *s, const double *Ee, rb_error *err)
 {
     const int N = s->N, nu = s->nu, nw = s->nu + s->ne;
-    rb_dyn *d = s->d;
+    const rb_dyn *d = s->d;
     double *E = malloc((size_t)N * nw * sizeof *E), *r0 = malloc((size_t)N * sizeof *r0);
     double *r1 = malloc((size_t)N * sizeof *r1), *a = calloc((size_t)N, sizeof *a);
+    rb_dyn_work *ws = rb_dyn_work_create(d);
     rb_status st = RB_OK;
-    if (!E || !r0 || !r1 || !a) {
+    if (!E || !r0 || !r1 || !a || !ws) {
         st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (sampled-data analysis, %d states)", s->nz);
         goto done;
     }
-    d->held_tau = d->held_moment = 0.0;
-    rb_dyn_residual(d, 0.0, s->l->q0, s->l->w0, a, r0, NULL);
+    rb_dyn_residual(d, 0.0, s->l->q0, s->l->w0, a, NULL, r0, NULL, ws);
     for (int k = 0; k < nu; k++) {
-        if (k == s->it) d->held_tau = 1.0;
-        else d->held_moment = 1.0;
-        rb_dyn_residual(d, 0.0, s->l->q0, s->l->w0, a, r1, NULL);
-        d->held_tau = d->held_moment = 0.0;
+        const rb_dyn_held unit = rb_sampled_unit_input(s, k);
+        rb_dyn_residual(d, 0.0, s->l->q0, s->l->w0, a, &unit, r1, NULL, ws);
         for (int i = 0; i < N; i++) E[(size_t)i * nw + k] = r1[i] - r0[i];
     }
     for (int i = 0; i < N; i++)
@@ -89,6 +95,7 @@ done:
     free(r0);
     free(r1);
     free(a);
+    rb_dyn_work_destroy(ws);
     return st;
 }
 
@@ -143,26 +150,25 @@ static void exogenous_split(sampled_loop *s)
 }
 
 /* L_q, L_w, L_a of the MEF law by central differences, L_m by the unit held moment */
-static double mef_linear_law(rb_dyn *d, int N, double *q, double *w, double *a, double *L[3], int with_moment)
+static double mef_linear_law(const rb_dyn *d, int N, double *q, double *w, double *a, double *L[3], int with_moment)
 {
     for (int j = 0; j < N; j++) {
         double *v[3] = {q, w, a};
         for (int g = 0; g < 3; g++) {
             const double x0 = v[g][j], h = 1e-6 * (1.0 + fabs(x0));
             v[g][j] = x0 + h;
-            const double fp = rb_dyn_mef_law(d, 0.0, q, w, a);
+            const double fp = rb_dyn_mef_law(d, 0.0, q, w, a, NULL);
             v[g][j] = x0 - h;
-            const double fm = rb_dyn_mef_law(d, 0.0, q, w, a);
+            const double fm = rb_dyn_mef_law(d, 0.0, q, w, a, NULL);
             v[g][j] = x0;
             L[g][j] = (fp - fm) / (2.0 * h);
         }
     }
     double Lm = 0.0;
     if (with_moment) {
-        const double f0 = rb_dyn_mef_law(d, 0.0, q, w, a);
-        d->held_moment = 1.0;
-        Lm = rb_dyn_mef_law(d, 0.0, q, w, a) - f0;
-        d->held_moment = 0.0;
+        const rb_dyn_held unit = {0.0, 1.0};
+        const double f0 = rb_dyn_mef_law(d, 0.0, q, w, a, NULL);
+        Lm = rb_dyn_mef_law(d, 0.0, q, w, a, &unit) - f0;
     }
     return Lm;
 }

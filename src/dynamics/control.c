@@ -18,29 +18,32 @@
 #include "core/error.h"
 #include "dynamics/dynamics.h"
 
-double rb_dyn_piezo_moment(const rb_dyn *d, const double *q)
+double rb_dyn_piezo_moment(const rb_dyn *d, const double *q, const rb_dyn_held *u)
 {
     if (!d->ppf) return 0.0;
-    return d->has_eta ? d->G * q[d->oe] : d->held_moment;
+    if (d->has_eta) return d->G * q[d->oe];
+    return u ? u->moment : 0.0;
 }
 
-double rb_dyn_mef_law(const rb_dyn *d, double t, const double *q, const double *w, const double *a)
+double rb_dyn_mef_law(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
+                      const rb_dyn_held *u)
 {
     const rb_control_options *c = &d->o.control;
     rb_hub_state ref, h;
     rb_motion_prescribed(&d->o, t, &ref);
     rb_dyn_hub(d, t, q, w, a, &h);
     double S0, M0;
-    rb_dyn_root_forces(d, t, q, w, a, &S0, &M0);
+    rb_dyn_root_forces(d, t, q, w, a, u, &S0, &M0);
     return -c->mef_g1 * (h.angle - ref.angle) - c->mef_g2 * (h.speed - ref.speed) -
            c->mef_g3 * ((S0 * d->fe->R - M0) - d->fe->Ib * h.accel);
 }
 
-double rb_dyn_hub_torque(const rb_dyn *d, double t, const double *q, const double *w, const double *a)
+double rb_dyn_hub_torque(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
+                         const rb_dyn_held *u)
 {
     if (!d->mef) return rb_motion_torque(&d->o, t);
-    if (d->sampled) return d->held_tau;
-    return rb_dyn_mef_law(d, t, q, w, a);
+    if (d->sampled) return u ? u->tau : 0.0;
+    return rb_dyn_mef_law(d, t, q, w, a, u);
 }
 
 void rb_dyn_mef_partials(const rb_dyn *d, double t, const double *q, const double *w, const double *a,

@@ -11,11 +11,33 @@ void rb_dyn_destroy(rb_dyn *d)
     free(d->band_of);
     if (d->Kg != d->fe->Kv2) rb_band_destroy(d->Kg);
     rb_band_destroy(d->D);
-    free(d->w1);
-    free(d->w2);
-    free(d->w3);
-    free(d->w4);
     free(d);
+}
+
+rb_dyn_work *rb_dyn_work_create(const rb_dyn *d)
+{
+    rb_dyn_work *ws = calloc(1, sizeof *ws);
+    if (!ws) return NULL;
+    const size_t nw = (size_t)(d->fe->nv > d->fe->nu ? d->fe->nv : d->fe->nu) + 1;
+    ws->t1 = malloc(nw * sizeof(double));
+    ws->t2 = malloc(nw * sizeof(double));
+    ws->t3 = malloc(nw * sizeof(double));
+    ws->t4 = malloc(nw * sizeof(double));
+    if (!ws->t1 || !ws->t2 || !ws->t3 || !ws->t4) {
+        rb_dyn_work_destroy(ws);
+        return NULL;
+    }
+    return ws;
+}
+
+void rb_dyn_work_destroy(rb_dyn_work *ws)
+{
+    if (!ws) return;
+    free(ws->t1);
+    free(ws->t2);
+    free(ws->t3);
+    free(ws->t4);
+    free(ws);
 }
 
 rb_status rb_dyn_create(const rb_fe *fe, const rb_sim_options *o, rb_dyn **out, rb_error *err)
@@ -47,14 +69,9 @@ rb_status rb_dyn_create(const rb_fe *fe, const rb_sim_options *o, rb_dyn **out, 
     const int per = d->has_u ? 3 : 2;
     d->kd = d->has_eta ? 2 * per : 2 * per - 1;
     d->band_of = malloc((size_t)d->nb * sizeof *d->band_of);
-    const int nw = (fe->nv > fe->nu ? fe->nv : fe->nu) + 1;
-    d->w1 = malloc((size_t)nw * sizeof(double));
-    d->w2 = malloc((size_t)nw * sizeof(double));
-    d->w3 = malloc((size_t)nw * sizeof(double));
-    d->w4 = malloc((size_t)nw * sizeof(double));
     d->Kg = o->model == RB_MODEL_LINEAR ? rb_band_create(fe->nv, fe->Kv2->kd) : fe->Kv2;
     d->D = rb_band_create(fe->nv, fe->Mv->kd);
-    if (!d->band_of || !d->w1 || !d->w2 || !d->w3 || !d->w4 || !d->Kg || !d->D) {
+    if (!d->band_of || !d->Kg || !d->D) {
         rb_dyn_destroy(d);
         return rb_error_set(err, RB_ERR_NOMEM, "out of memory (time-domain model, %d DOFs)", fe->nv + fe->nu);
     }

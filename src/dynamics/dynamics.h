@@ -28,16 +28,36 @@ typedef struct rb_dyn {
     int nb, N;            /**< band-block DOFs (u, v, eta), total DOFs */
     int itp;              /**< q index of theta at the patch end */
     double G;             /**< PPF gain g / (S K0^-1 S^T) */
-    double held_tau;      /**< digital controller: hub torque being held [N m] */
-    double held_moment;   /**< digital controller: piezo moment being held [N m] */
     double m0[16], k0[16], kg0[16], cv0[4]; /**< element 0 (root) matrices for the reactions */
     double m10[16];       /**< element 0 spin softening k_v1 (m0 without rotary inertia) */
     int kd;               /**< half band width of the beam block in band (node-interleaved) order */
     int *band_of;         /**< q index (beam part) -> band index */
     rb_band *Kg;          /**< geometric stiffness used: fe->Kv2, or zero for the linear model */
     rb_band *D;           /**< Kv1 - Kg (Kv1 = Mv unless there is rotary inertia) */
-    double *w1, *w2, *w3, *w4; /**< work vectors of length max(nu, nv) */
 } rb_dyn;
+
+/*
+ * rb_dyn is the model: made by rb_dyn_create, read only after that (every function below takes
+ * it const and does not write it). What else the equations read is passed in explicitly:
+ *   - the digital controller's held inputs (rb_dyn_held; NULL: nothing held, i.e. zero), which
+ *     only the run loop (sim.c) and the sampled-data analyses change;
+ *   - a workspace (rb_dyn_work) owned by the caller, one per concurrent evaluation.
+ */
+
+/** The digital controller's held inputs (zero-order hold between its updates). */
+typedef struct rb_dyn_held {
+    double tau;    /**< hub torque being held [N m] (MEF on) */
+    double moment; /**< piezo moment being held [N m] (PPF on) */
+} rb_dyn_held;
+
+/** Scratch vectors of the residual, its partials and the energy for one model. */
+typedef struct rb_dyn_work {
+    double *t1, *t2, *t3, *t4; /**< length max(nu, nv) + 1 each */
+} rb_dyn_work;
+
+/** A workspace for d (NULL when out of memory); free it with rb_dyn_work_destroy (NULL: no-op). */
+rb_dyn_work *rb_dyn_work_create(const rb_dyn *d);
+void rb_dyn_work_destroy(rb_dyn_work *ws);
 
 /** Hub kinematics at time t: prescribed by the profile, or taken from the state. */
 typedef struct rb_hub_state {
@@ -53,22 +73,24 @@ double rb_motion_torque(const rb_sim_options *o, double t);
 void rb_dyn_hub(const rb_dyn *d, double t, const double *q, const double *w, const double *a, rb_hub_state *h);
 
 /* equations.c */
-/** r = R(t, q, w, a) (N entries). Also returns the hub-equation value without the applied
-    torque (the torque the motion needs) in *hub_load when non-NULL. */
+/** r = R(t, q, w, a; u) (N entries), u the held inputs (NULL: zero). Also returns the
+    hub-equation value without the applied torque (the torque the motion needs) in *hub_load
+    when non-NULL. Writes only r, *hub_load and the workspace ws. */
 void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
-                     double *r, double *hub_load);
+                     const rb_dyn_held *u, double *r, double *hub_load, rb_dyn_work *ws);
 /** Hamiltonian E = (1/2) w^T M(q) w + V_elastic and angular momentum about the hub axis. */
 void rb_dyn_energy(const rb_dyn *d, double t, const double *q, const double *w, double *energy,
-                   double *momentum);
+                   double *momentum, rb_dyn_work *ws);
 
 /* jacobian.c */
 /**
  * S = ca dR/dq + cb dR/dw + cm dR/dw' at (t, q, w, a), assembled into the bordered band
  * matrix S (band order). (1, cj, cj^2) gives the Newton matrix of the reduced system,
- * (0, 1, cj) the matrix T of its right-hand side, (0, 0, 1) the mass matrix.
+ * (0, 1, cj) the matrix T of its right-hand side, (0, 0, 1) the mass matrix. R is affine in the
+ * held inputs with constant coefficients, so S does not depend on them.
  */
 void rb_dyn_partials(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
-                     double ca, double cb, double cm, rb_bordered *S);
+                     double ca, double cb, double cm, rb_bordered *S, rb_dyn_work *ws);
 /** q-order vector -> band order and back. */
 void rb_dyn_to_band(const rb_dyn *d, const double *x, double *xb);
 void rb_dyn_from_band(const rb_dyn *d, const double *xb, double *x);
@@ -76,15 +98,18 @@ void rb_dyn_from_band(const rb_dyn *d, const double *xb, double *x);
 /* root_forces.c */
 /** S0 = EI v'''(0) and M0 = EI v''(0) from the reactions at the clamped root DOFs. */
 void rb_dyn_root_forces(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
-                        double *S0, double *M0);
+                        const rb_dyn_held *u, double *S0, double *M0);
 
 /* control.c */
 /** Piezo moment G eta (continuous filter) or the held digital value [N m]. */
-double rb_dyn_piezo_moment(const rb_dyn *d, const double *q);
+double rb_dyn_piezo_moment(const rb_dyn *d, const double *q, const rb_dyn_held *u);
 /** Hub torque applied at (t, q, w, a): table/constant, ideal MEF law, or the held digital value. */
-double rb_dyn_hub_torque(const rb_dyn *d, double t, const double *q, const double *w, const double *a);
-/** The MEF law of Eq. 51 evaluated at the state (used by the ideal and the digital controller). */
-double rb_dyn_mef_law(const rb_dyn *d, double t, const double *q, const double *w, const double *a);
+double rb_dyn_hub_torque(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
+                         const rb_dyn_held *u);
+/** The MEF law of Eq. 51 evaluated at the state (used by the ideal and the digital controller;
+    the root reactions see the held piezo moment u->moment of a digital PPF). */
+double rb_dyn_mef_law(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
+                      const rb_dyn_held *u);
 /** Adds ca dtau/dq + cb dtau/dw + cm dtau/da of the ideal MEF law, times -1, into the hub row. */
 void rb_dyn_mef_partials(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
                          double ca, double cb, double cm, rb_bordered *S);

@@ -19,7 +19,7 @@
 
 
 void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
-                     double *r, double *hub_load)
+                     const rb_dyn_held *u, double *r, double *hub_load, rb_dyn_work *ws)
 {
     const rb_fe *fe = d->fe;
     const int nu = d->nu, nv = d->nv;
@@ -28,7 +28,7 @@ void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w
     const double b = h.speed, g = h.accel;
     const double *v = q + d->ov, *vd = w + d->ov, *va = a + d->ov;
     double *rv = r + d->ov;
-    double *t1 = d->w1, *t2 = d->w2;
+    double *t1 = ws->t1, *t2 = ws->t2;
 
     const double ra = d->fe->damping_mass, rk = d->fe->damping_stiffness;
     /* transverse */
@@ -40,7 +40,7 @@ void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w
         rb_band_matvec(fe->Kv, vd, t2);
         for (int i = 0; i < nv; i++) rv[i] += ra * t1[i] + rk * t2[i];
     }
-    if (d->ppf) rv[d->itp - d->ov] -= rb_dyn_piezo_moment(d, q);
+    if (d->ppf) rv[d->itp - d->ov] -= rb_dyn_piezo_moment(d, q, u);
     if (d->has_eta) {
         const double wf = d->o.control.ppf_frequency, xf = d->o.control.ppf_damping;
         r[d->oe] = a[d->oe] + 2.0 * xf * wf * w[d->oe] + wf * wf * (q[d->oe] - q[d->itp]);
@@ -61,7 +61,7 @@ void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w
         for (int i = 0; i < nu; i++) ru[i] += t1[i] - b * b * t2[i] - b * b * fe->Ku2[i];
         m_a += rb_vec_dot(u, t2, nu) + 2.0 * rb_vec_dot(fe->Ku2, u, nu);
         if (ra != 0.0 || rk != 0.0) {
-            double *t3 = d->w3, *t4 = d->w4;
+            double *t3 = ws->t3, *t4 = ws->t4;
             rb_band_matvec(fe->Mu, ud, t3);
             rb_band_matvec(fe->Ku, ud, t4);
             for (int i = 0; i < nu; i++) ru[i] += ra * t3[i] + rk * t4[i];
@@ -80,12 +80,12 @@ void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w
         load += rb_vec_dot(va, t2, nv);
     }
     load += (fe->Ih + m_a) * g + mdot * b;
-    if (d->has_hub) r[d->oa] = load - rb_dyn_hub_torque(d, t, q, w, a);
+    if (d->has_hub) r[d->oa] = load - rb_dyn_hub_torque(d, t, q, w, a, u);
     if (hub_load) *hub_load = load;
 }
 
 void rb_dyn_energy(const rb_dyn *d, double t, const double *q, const double *w, double *energy,
-                   double *momentum)
+                   double *momentum, rb_dyn_work *ws)
 {
     const rb_fe *fe = d->fe;
     const int nu = d->nu, nv = d->nv;
@@ -93,7 +93,7 @@ void rb_dyn_energy(const rb_dyn *d, double t, const double *q, const double *w, 
     rb_dyn_hub(d, t, q, w, NULL, &h);
     const double b = h.speed;
     const double *v = q + d->ov, *vd = w + d->ov;
-    double *t1 = d->w1;
+    double *t1 = ws->t1;
     rb_band_matvec(d->D, v, t1);
     double m_a = fe->Ib + rb_vec_dot(v, t1, nv);
     rb_band_matvec(fe->Mv, vd, t1);
@@ -112,7 +112,7 @@ void rb_dyn_energy(const rb_dyn *d, double t, const double *q, const double *w, 
         rb_fe_cuv_apply(fe, v, t1);
         link -= rb_vec_dot(ud, t1, nu);
         /* + v'^T C_vu u written as u^T C_uv v' */
-        double *t2 = d->w2;
+        double *t2 = ws->t2;
         rb_fe_cuv_apply(fe, vd, t2);
         link += rb_vec_dot(u, t2, nu);
     }

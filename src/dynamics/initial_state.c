@@ -70,14 +70,16 @@ rb_status rb_dyn_initial_state(const rb_dyn *d, double *q, double *w, double *a,
     /* consistent accelerations: M(q0) a0 = -R(0, q0, w0, 0) */
     rb_bordered *M = rb_bordered_create(d->nb, d->kd, d->has_hub);
     double *r = malloc((size_t)N * sizeof *r), *rb = malloc((size_t)N * sizeof *rb);
-    if (!M || !r || !rb) {
+    rb_dyn_work *ws = rb_dyn_work_create(d);
+    if (!M || !r || !rb || !ws) {
         rb_bordered_destroy(M);
         free(r);
         free(rb);
+        rb_dyn_work_destroy(ws);
         return rb_error_set(err, RB_ERR_NOMEM, "out of memory");
     }
-    rb_dyn_residual(d, 0.0, q, w, a, r, NULL);
-    rb_dyn_partials(d, 0.0, q, w, a, 0.0, 0.0, 1.0, M);
+    rb_dyn_residual(d, 0.0, q, w, a, NULL, r, NULL, ws); /* nothing held yet */
+    rb_dyn_partials(d, 0.0, q, w, a, 0.0, 0.0, 1.0, M, ws);
     for (int i = 0; i < N; i++) r[i] = -r[i];
     rb_dyn_to_band(d, r, rb);
     if (rb_bordered_factor(M) != 0 || rb_bordered_solve(M, rb) != 0)
@@ -87,5 +89,6 @@ rb_status rb_dyn_initial_state(const rb_dyn *d, double *q, double *w, double *a,
     rb_bordered_destroy(M);
     free(r);
     free(rb);
+    rb_dyn_work_destroy(ws);
     return st;
 }

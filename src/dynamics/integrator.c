@@ -26,6 +26,8 @@
 
 struct rb_integrator {
     const rb_dyn *d;
+    rb_dyn_held held; /* the digital controller's inputs (rb_integrator_reinit) */
+    rb_dyn_work *ws;
     rb_radau *rad;     /* solver.method = radau: everything below is unused */
     long mark;         /* steps at the start of the output interval */
     rb_stop_reason reason;
@@ -62,7 +64,7 @@ static int residual(sunrealtype t, N_Vector y, N_Vector yp, N_Vector rr, void *u
             return -1;
         }
     for (int i = 0; i < N; i++) R[i] = YP[i] - Y[N + i];
-    rb_dyn_residual(it->d, t, Y, Y + N, YP + N, R + N, NULL);
+    rb_dyn_residual(it->d, t, Y, Y + N, YP + N, &it->held, R + N, NULL, it->ws);
     return 0;
 }
 
@@ -77,8 +79,8 @@ static int jacobian(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Ve
     rb_integrator *it = user;
     const int N = it->N;
     const double *Y = N_VGetArrayPointer(y), *YP = N_VGetArrayPointer(yp);
-    rb_dyn_partials(it->d, t, Y, Y + N, YP + N, 1.0, cj, cj * cj, it->S);
-    rb_dyn_partials(it->d, t, Y, Y + N, YP + N, 0.0, 1.0, cj, it->T);
+    rb_dyn_partials(it->d, t, Y, Y + N, YP + N, 1.0, cj, cj * cj, it->S, it->ws);
+    rb_dyn_partials(it->d, t, Y, Y + N, YP + N, 0.0, 1.0, cj, it->T, it->ws);
     it->cj = cj;
     return 0;
 }
@@ -207,6 +209,7 @@ void rb_integrator_destroy(rb_integrator *it)
     free(it->bq);
     free(it->bw);
     free(it->tmp);
+    rb_dyn_work_destroy(it->ws);
     free(it);
 }
 
@@ -233,7 +236,8 @@ rb_status rb_integrator_create(const rb_dyn *d, const double *q0, const double *
     it->bq = malloc((size_t)N * sizeof(double));
     it->bw = malloc((size_t)N * sizeof(double));
     it->tmp = malloc((size_t)N * sizeof(double));
-    if (!it->S || !it->T || !it->bq || !it->bw || !it->tmp || SUNContext_Create(NULL, &it->ctx) != 0) {
+    it->ws = rb_dyn_work_create(d);
+    if (!it->S || !it->T || !it->bq || !it->bw || !it->tmp || !it->ws || SUNContext_Create(NULL, &it->ctx) != 0) {
         rb_integrator_destroy(it);
         return rb_error_set(err, RB_ERR_NOMEM, "out of memory (integrator, %d DOFs)", N);
     }
@@ -378,9 +382,11 @@ void rb_integrator_mark(rb_integrator *it)
     it->mark = st.steps;
 }
 
-rb_status rb_integrator_reinit(rb_integrator *it, double t, const double *a, rb_error *err)
+rb_status rb_integrator_reinit(rb_integrator *it, double t, const double *a, const rb_dyn_held *u,
+                               rb_error *err)
 {
-    if (it->rad) return rb_radau_reinit(it->rad, t, a, err);
+    if (it->rad) return rb_radau_reinit(it->rad, t, a, u, err);
+    it->held = u ? *u : (rb_dyn_held){0.0, 0.0};
     const int N = it->N;
     double *YP = N_VGetArrayPointer(it->yp);
     for (int i = 0; i < N; i++) YP[N + i] = a[i];

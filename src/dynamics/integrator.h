@@ -16,8 +16,10 @@ rb_status rb_integrator_advance(rb_integrator *it, double tout, double tstop, do
                                 double **a, rb_error *err);
 /** Starts a new output interval (solver.max_steps counts the steps of one). */
 void rb_integrator_mark(rb_integrator *it);
-/** Restarts at time t from the current q, w with accelerations a (after a jump in the inputs). */
-rb_status rb_integrator_reinit(rb_integrator *it, double t, const double *a, rb_error *err);
+/** Restarts at time t from the current q, w with accelerations a after a jump in the inputs:
+    the held inputs u (NULL: zero; the run starts with nothing held) apply from now on. */
+rb_status rb_integrator_reinit(rb_integrator *it, double t, const double *a, const rb_dyn_held *u,
+                               rb_error *err);
 void rb_integrator_stats(const rb_integrator *it, rb_sim_stats *st);
 
 #endif

@@ -47,21 +47,15 @@ void rb_dyn_from_band(const rb_dyn *d, const double *xb, double *x)
     if (d->has_hub) x[d->oa] = xb[d->nb];
 }
 
-void rb_dyn_partials(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
-                     double ca, double cb, double cm, rb_bordered *S)
+/* the band block: ca dR/dq + cb dR/dw + cm dR/da of the transverse, filter and axial rows,
+   without the u-v coupling */
+static void beam_blocks(const rb_dyn *d, double b, double ca, double cb, double cm, rb_bordered *S)
 {
     const rb_fe *fe = d->fe;
-    const int nu = d->nu, nv = d->nv;
-    rb_hub_state h;
-    rb_dyn_hub(d, t, q, w, a, &h);
-    const double b = h.speed, g = h.accel;
-    const double *v = q + d->ov, *vd = w + d->ov, *va = a + d->ov;
-    rb_bordered_zero(S);
-
     /* transverse block: ca (Kv + b^2 (Kg - Mv)) + cm Mv = ca Kv - ca b^2 D + cm Mv */
     add_sym(d, S, d->ov, ca, fe->Kv, -ca * b * b, d->D);
     add_sym(d, S, d->ov, cm, fe->Mv, 0.0, NULL);
-    const double ra = d->fe->damping_mass, rk = d->fe->damping_stiffness;
+    const double ra = fe->damping_mass, rk = fe->damping_stiffness;
     if (ra != 0.0 || rk != 0.0) add_sym(d, S, d->ov, cb * ra, fe->Mv, cb * rk, fe->Kv);
     if (d->has_eta) { /* M_a = G eta on theta(l_p); the filter row */
         const double wf = d->o.control.ppf_frequency, xf = d->o.control.ppf_damping;
@@ -70,30 +64,44 @@ void rb_dyn_partials(const rb_dyn *d, double t, const double *q, const double *w
         rb_bordered_add(S, be, be, ca * wf * wf + cb * 2.0 * xf * wf + cm);
         rb_bordered_add(S, be, bt, -ca * wf * wf);
     }
-    if (d->has_u) {
-        add_sym(d, S, d->ou, ca, fe->Ku, cm - ca * b * b, fe->Mu);
-        if (ra != 0.0 || rk != 0.0) add_sym(d, S, d->ou, cb * ra, fe->Mu, cb * rk, fe->Ku);
-        const double cuv = -g * ca - 2.0 * b * cb, cvu = g * ca + 2.0 * b * cb;
-        for (int e = 0; e < fe->n; e++) {
-            int dv[4], du[2];
-            rb_fe_element_dofs(e, dv, du);
-            for (int x = 0; x < 2; x++)
-                for (int y = 0; y < 4; y++) {
-                    if (du[x] < 0 || dv[y] < 0) continue;
-                    const double c = rb_fe_cuv(fe, e)[4 * x + y];
-                    const int bu = d->band_of[d->ou + du[x]], bv = d->band_of[d->ov + dv[y]];
-                    rb_bordered_add(S, bu, bv, cuv * c);
-                    rb_bordered_add(S, bv, bu, cvu * c);
-                }
-        }
-    }
-    if (!d->has_hub) return;
+    if (!d->has_u) return;
+    add_sym(d, S, d->ou, ca, fe->Ku, cm - ca * b * b, fe->Mu);
+    if (ra != 0.0 || rk != 0.0) add_sym(d, S, d->ou, cb * ra, fe->Mu, cb * rk, fe->Ku);
+}
 
-    /* border: transverse parts */
-    double *Dv = d->w1, *Dvd = d->w2, *t3 = d->w3, *t4 = d->w4;
+/* the u-v coupling of the band block: uv (-g ca - 2b cb) C_uv, vu (g ca + 2b cb) C_vu */
+static void coupling_blocks(const rb_dyn *d, double b, double g, double ca, double cb, rb_bordered *S)
+{
+    const rb_fe *fe = d->fe;
+    const double cuv = -g * ca - 2.0 * b * cb, cvu = g * ca + 2.0 * b * cb;
+    for (int e = 0; e < fe->n; e++) {
+        int dv[4], du[2];
+        rb_fe_element_dofs(e, dv, du);
+        for (int x = 0; x < 2; x++)
+            for (int y = 0; y < 4; y++) {
+                if (du[x] < 0 || dv[y] < 0) continue;
+                const double c = rb_fe_cuv(fe, e)[4 * x + y];
+                const int bu = d->band_of[d->ou + du[x]], bv = d->band_of[d->ov + dv[y]];
+                rb_bordered_add(S, bu, bv, cuv * c);
+                rb_bordered_add(S, bv, bu, cvu * c);
+            }
+    }
+}
+
+/* the transverse entries of the hub row and column; m_a and m_a' of the transverse field (and
+   C_vu u'' of the hub row when there is u) */
+static void border_transverse(const rb_dyn *d, double b, double g, const double *q, const double *w,
+                              const double *a, double ca, double cb, double cm, rb_bordered *S, double *m_a,
+                              double *mdot, rb_dyn_work *ws)
+{
+    const rb_fe *fe = d->fe;
+    const int nv = d->nv;
+    const double *v = q + d->ov, *vd = w + d->ov;
+    double *Dv = ws->t1, *Dvd = ws->t2, *t3 = ws->t3, *t4 = ws->t4;
     rb_band_matvec(d->D, v, Dv);
     rb_band_matvec(d->D, vd, Dvd);
-    double m_a = fe->Ib + rb_vec_dot(v, Dv, nv), mdot = 2.0 * rb_vec_dot(vd, Dv, nv);
+    *m_a = fe->Ib + rb_vec_dot(v, Dv, nv);
+    *mdot = 2.0 * rb_vec_dot(vd, Dv, nv);
     /* C_vu u' and C_vu u (zero without the axial field) */
     if (d->has_u) {
         rb_fe_cvu_apply(fe, w + d->ou, t3);
@@ -108,28 +116,51 @@ void rb_dyn_partials(const rb_dyn *d, double t, const double *q, const double *w
         S->col[bi] += cb * (2.0 * t3[i] - 2.0 * b * Dv[i]) + cm * mcol;
         S->row[bi] += ca * (2.0 * g * Dv[i] + 2.0 * b * Dvd[i]) + cb * 2.0 * b * Dv[i] + cm * mcol;
     }
-    if (d->has_u) {
-        const double *u = q + d->ou, *ud = w + d->ou, *ua = a + d->ou;
-        /* - C_vu u'' in the transverse part of the hub row */
-        rb_fe_cvu_apply(fe, ua, t3);
-        for (int i = 0; i < nv; i++) S->row[d->band_of[d->ov + i]] -= ca * t3[i];
-        double *Mu_u = d->w1, *Mu_ud = d->w2; /* reuse: transverse work is done */
-        rb_band_matvec(fe->Mu, u, Mu_u);
-        rb_band_matvec(fe->Mu, ud, Mu_ud);
-        m_a += rb_vec_dot(u, Mu_u, nu) + 2.0 * rb_vec_dot(fe->Ku2, u, nu);
-        mdot += 2.0 * rb_vec_dot(ud, Mu_u, nu) + 2.0 * rb_vec_dot(fe->Ku2, ud, nu);
-        double *Cv_v = d->w3, *Cv_vd = d->w4;
-        rb_fe_cuv_apply(fe, v, Cv_v);
-        rb_fe_cuv_apply(fe, vd, Cv_vd);
-        for (int i = 0; i < nu; i++) {
-            const int bi = d->band_of[d->ou + i];
-            const double p = Mu_u[i] + fe->Ku2[i];
-            S->col[bi] += cb * (-2.0 * Cv_vd[i] - 2.0 * b * p) - cm * Cv_v[i];
-            S->row[bi] += ca * (2.0 * g * p + 2.0 * b * Mu_ud[i]) + cb * 2.0 * b * p - cm * Cv_v[i];
-        }
-        rb_fe_cuv_apply(fe, va, Cv_v); /* C_uv v'' */
-        for (int i = 0; i < nu; i++) S->row[d->band_of[d->ou + i]] += ca * Cv_v[i];
+    if (!d->has_u) return;
+    /* - C_vu u'' in the transverse part of the hub row */
+    rb_fe_cvu_apply(fe, a + d->ou, t3);
+    for (int i = 0; i < nv; i++) S->row[d->band_of[d->ov + i]] -= ca * t3[i];
+}
+
+/* the axial entries of the hub row and column; adds the axial parts of m_a and m_a' */
+static void border_axial(const rb_dyn *d, double b, double g, const double *q, const double *w, const double *a,
+                         double ca, double cb, double cm, rb_bordered *S, double *m_a, double *mdot,
+                         rb_dyn_work *ws)
+{
+    const rb_fe *fe = d->fe;
+    const int nu = d->nu;
+    const double *u = q + d->ou, *ud = w + d->ou, *v = q + d->ov, *vd = w + d->ov, *va = a + d->ov;
+    double *Mu_u = ws->t1, *Mu_ud = ws->t2;
+    rb_band_matvec(fe->Mu, u, Mu_u);
+    rb_band_matvec(fe->Mu, ud, Mu_ud);
+    *m_a += rb_vec_dot(u, Mu_u, nu) + 2.0 * rb_vec_dot(fe->Ku2, u, nu);
+    *mdot += 2.0 * rb_vec_dot(ud, Mu_u, nu) + 2.0 * rb_vec_dot(fe->Ku2, ud, nu);
+    double *Cv_v = ws->t3, *Cv_vd = ws->t4;
+    rb_fe_cuv_apply(fe, v, Cv_v);
+    rb_fe_cuv_apply(fe, vd, Cv_vd);
+    for (int i = 0; i < nu; i++) {
+        const int bi = d->band_of[d->ou + i];
+        const double p = Mu_u[i] + fe->Ku2[i];
+        S->col[bi] += cb * (-2.0 * Cv_vd[i] - 2.0 * b * p) - cm * Cv_v[i];
+        S->row[bi] += ca * (2.0 * g * p + 2.0 * b * Mu_ud[i]) + cb * 2.0 * b * p - cm * Cv_v[i];
     }
-    S->corner += cb * mdot + cm * (fe->Ih + m_a);
+    rb_fe_cuv_apply(fe, va, Cv_v); /* C_uv v'' */
+    for (int i = 0; i < nu; i++) S->row[d->band_of[d->ou + i]] += ca * Cv_v[i];
+}
+
+void rb_dyn_partials(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
+                     double ca, double cb, double cm, rb_bordered *S, rb_dyn_work *ws)
+{
+    rb_hub_state h;
+    rb_dyn_hub(d, t, q, w, a, &h);
+    const double b = h.speed, g = h.accel;
+    rb_bordered_zero(S);
+    beam_blocks(d, b, ca, cb, cm, S);
+    if (d->has_u) coupling_blocks(d, b, g, ca, cb, S);
+    if (!d->has_hub) return;
+    double m_a = 0.0, mdot = 0.0;
+    border_transverse(d, b, g, q, w, a, ca, cb, cm, S, &m_a, &mdot, ws);
+    if (d->has_u) border_axial(d, b, g, q, w, a, ca, cb, cm, S, &m_a, &mdot, ws);
+    S->corner += cb * mdot + cm * (d->fe->Ih + m_a);
     rb_dyn_mef_partials(d, t, q, w, a, ca, cb, cm, S);
 }

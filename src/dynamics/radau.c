@@ -60,6 +60,8 @@ enum { NIT_MAX = 7 };
 
 struct rb_radau {
     const rb_dyn *d;
+    rb_dyn_held held; /* the digital controller's inputs (rb_radau_reinit) */
+    rb_dyn_work *ws;
     rb_radau_tableau tb;
     int N, n2;
     double rtol, *atol; /* transformed tolerances, per component */
@@ -95,16 +97,16 @@ static int residual(rb_radau *r, double t, const double *y, const double *yp, do
             return -1;
         }
     for (int i = 0; i < N; i++) out[i] = yp[i] - y[N + i];
-    rb_dyn_residual(r->d, t, y, y + N, yp + N, out + N, NULL);
+    rb_dyn_residual(r->d, t, y, y + N, yp + N, &r->held, out + N, NULL, r->ws);
     return 0;
 }
 
 static void jacobian(rb_radau *r)
 {
     const int N = r->N;
-    rb_dyn_partials(r->d, r->t, r->y, r->y + N, r->yp + N, 1.0, 0.0, 0.0, r->A);
-    rb_dyn_partials(r->d, r->t, r->y, r->y + N, r->yp + N, 0.0, 1.0, 0.0, r->B);
-    rb_dyn_partials(r->d, r->t, r->y, r->y + N, r->yp + N, 0.0, 0.0, 1.0, r->M);
+    rb_dyn_partials(r->d, r->t, r->y, r->y + N, r->yp + N, 1.0, 0.0, 0.0, r->A, r->ws);
+    rb_dyn_partials(r->d, r->t, r->y, r->y + N, r->yp + N, 0.0, 1.0, 0.0, r->B, r->ws);
+    rb_dyn_partials(r->d, r->t, r->y, r->y + N, r->yp + N, 0.0, 0.0, 1.0, r->M, r->ws);
     r->jevals++;
     r->jac_fresh = 1;
     r->hfact = 0.0;
@@ -239,7 +241,7 @@ static int stage_residuals(rb_radau *r)
             r->v2[k] = (W[0] * Z[N + k] + W[1] * Z[n2 + N + k] + W[2] * Z[2 * (size_t)n2 + N + k]) / r->h;
         double *g = r->G + (size_t)i * N;
         r->fevals++;
-        rb_dyn_residual(r->d, r->t + r->tb.c[i] * r->h, r->v1, r->v1 + N, r->v2, g, NULL);
+        rb_dyn_residual(r->d, r->t + r->tb.c[i] * r->h, r->v1, r->v1 + N, r->v2, &r->held, g, NULL, r->ws);
         for (int k = 0; k < N; k++)
             if (!isfinite(g[k])) {
                 if (!r->nonfinite) r->nonfinite_t = r->t;
@@ -478,6 +480,7 @@ void rb_radau_destroy(rb_radau *r)
     rb_bordered_destroy(r->M);
     rb_bordered_destroy(r->S);
     rb_zbordered_destroy(r->Sz);
+    rb_dyn_work_destroy(r->ws);
     free(r);
 }
 
@@ -501,7 +504,8 @@ static int allocate(rb_radau *r)
     r->M = rb_bordered_create(d->nb, d->kd, d->has_hub);
     r->S = rb_bordered_create(d->nb, d->kd, d->has_hub);
     r->Sz = rb_zbordered_create(d->nb, d->kd, d->has_hub);
-    return r->zw && r->A && r->B && r->M && r->S && r->Sz ? 0 : -1;
+    r->ws = rb_dyn_work_create(d);
+    return r->ws && r->zw && r->A && r->B && r->M && r->S && r->Sz ? 0 : -1;
 }
 
 rb_status rb_radau_create(const rb_dyn *d, const double *q0, const double *w0, const double *a0, rb_radau **out,
@@ -585,10 +589,11 @@ rb_status rb_radau_advance(rb_radau *r, double tout, double tstop, double *t, do
     return RB_OK;
 }
 
-rb_status rb_radau_reinit(rb_radau *r, double t, const double *a, rb_error *err)
+rb_status rb_radau_reinit(rb_radau *r, double t, const double *a, const rb_dyn_held *u, rb_error *err)
 {
     const int N = r->N;
     if (t != r->t) return rb_error_set(err, RB_ERR_INVALID, "Radau restart at t = %.9g s off the state (%.9g s)", t, r->t);
+    r->held = u ? *u : (rb_dyn_held){0.0, 0.0};
     if (a != r->yp + N) memcpy(r->yp + N, a, (size_t)N * sizeof *a);
     memcpy(r->yp, r->y + N, (size_t)N * sizeof *r->yp);
     r->have_prev = 0;

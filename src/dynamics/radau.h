@@ -14,8 +14,9 @@ void rb_radau_destroy(rb_radau *r);
     point into the state and may be modified before rb_radau_reinit. */
 rb_status rb_radau_advance(rb_radau *r, double tout, double tstop, double *t, double **q, double **w, double **a,
                            rb_error *err);
-/** Restart at the current time (reached exactly) with accelerations a. */
-rb_status rb_radau_reinit(rb_radau *r, double t, const double *a, rb_error *err);
+/** Restart at the current time (reached exactly) with accelerations a and the held inputs u
+    (NULL: zero) from now on. */
+rb_status rb_radau_reinit(rb_radau *r, double t, const double *a, const rb_dyn_held *u, rb_error *err);
 /** Starts a new output interval for the step limit. */
 void rb_radau_mark(rb_radau *r);
 /** Tests only: fixed steps h (the last one shortened to land on tstop), every step accepted,

@@ -13,7 +13,7 @@
 #include "dynamics/dynamics.h"
 
 void rb_dyn_root_forces(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
-                        double *S0, double *M0)
+                        const rb_dyn_held *u, double *S0, double *M0)
 {
     const rb_fe *fe = d->fe;
     rb_hub_state h;
@@ -36,7 +36,7 @@ void rb_dyn_root_forces(const rb_dyn *d, double t, const double *q, const double
         }
         r[i] = s;
     }
-    if (d->ppf) r[1] += rb_dyn_piezo_moment(d, q); /* minus the external -M_a at the root */
+    if (d->ppf) r[1] += rb_dyn_piezo_moment(d, q, u); /* minus the external -M_a at the root */
     *S0 = r[0];
     *M0 = -r[1];
 }

@@ -155,36 +155,37 @@ rb_status rb_sim_create(const rb_params *p, const rb_sim_options *o, rb_sim **ou
     return RB_OK;
 }
 
-static void make_sample(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
-                        double *r, rb_sample *out)
+static void make_sample(const rb_dyn *d, const rb_dyn_held *u, double t, const double *q, const double *w,
+                        const double *a, double *r, rb_sample *out, rb_dyn_work *ws)
 {
     memset(out, 0, sizeof *out);
     rb_hub_state h;
     rb_dyn_hub(d, t, q, w, a, &h);
     double load = 0.0;
-    rb_dyn_residual(d, t, q, w, a, r, &load);
+    rb_dyn_residual(d, t, q, w, a, u, r, &load, ws);
     out->t = t;
     out->tip_deflection = q[d->ov + d->nv - 2];
     out->tip_axial = d->has_u ? q[d->ou + d->nu - 1] : 0.0;
     out->hub_angle = h.angle;
     out->hub_speed = h.speed;
     out->hub_acceleration = h.accel;
-    out->hub_torque = d->has_hub ? rb_dyn_hub_torque(d, t, q, w, a) : load;
-    rb_dyn_root_forces(d, t, q, w, a, &out->root_shear, &out->root_moment);
-    rb_dyn_energy(d, t, q, w, &out->energy, &out->angular_momentum);
-    out->ppf_moment = rb_dyn_piezo_moment(d, q);
+    out->hub_torque = d->has_hub ? rb_dyn_hub_torque(d, t, q, w, a, u) : load;
+    rb_dyn_root_forces(d, t, q, w, a, u, &out->root_shear, &out->root_moment);
+    rb_dyn_energy(d, t, q, w, &out->energy, &out->angular_momentum, ws);
+    out->ppf_moment = rb_dyn_piezo_moment(d, q, u);
     out->filter_state = d->has_eta ? q[d->oe] : 0.0; /* digital filter: set by the run loop */
     out->mef_torque = d->mef ? out->hub_torque : 0.0;
 }
 
 /* consistent accelerations M(q) a = -R(t, q, w, 0) after a jump of the held inputs */
-static rb_status consistent_accel(const rb_dyn *d, double t, const double *q, const double *w, double *a,
-                                  double *r, double *rb, rb_bordered *M, rb_error *err)
+static rb_status consistent_accel(const rb_dyn *d, const rb_dyn_held *u, double t, const double *q,
+                                  const double *w, double *a, double *r, double *rb, rb_bordered *M,
+                                  rb_dyn_work *ws, rb_error *err)
 {
     const int N = d->N;
     for (int i = 0; i < N; i++) a[i] = 0.0;
-    rb_dyn_residual(d, t, q, w, a, r, NULL);
-    rb_dyn_partials(d, t, q, w, a, 0.0, 0.0, 1.0, M);
+    rb_dyn_residual(d, t, q, w, a, u, r, NULL, ws);
+    rb_dyn_partials(d, t, q, w, a, 0.0, 0.0, 1.0, M, ws);
     for (int i = 0; i < N; i++) r[i] = -r[i];
     rb_dyn_to_band(d, r, rb);
     if (rb_bordered_factor(M) != 0 || rb_bordered_solve(M, rb) != 0)
@@ -246,13 +247,14 @@ rb_status rb_sim_run(rb_sim *s, rb_sample_fn sample, void *user, rb_progress_fn 
                      rb_error *err)
 {
     if (!s) return rb_error_set(err, RB_ERR_INVALID, "rb_sim_run: NULL argument");
-    rb_dyn *d = s->d;
+    const rb_dyn *d = s->d;
     const int N = d->N;
     const rb_control_options *c = &s->o.control;
     memset(&s->stats, 0, sizeof s->stats);
     const double wall0 = now_ms();
     rb_stop_reason reason = RB_STOP_NONE;
-    d->held_tau = d->held_moment = 0.0;
+    rb_dyn_held held = {0.0, 0.0};
+    rb_dyn_work *ws = rb_dyn_work_create(d);
     double *q0 = malloc((size_t)N * sizeof *q0), *w0 = malloc((size_t)N * sizeof *w0);
     double *a0 = malloc((size_t)N * sizeof *a0), *r = malloc((size_t)N * sizeof *r);
     double *rb = malloc((size_t)N * sizeof *rb);
@@ -262,7 +264,7 @@ rb_status rb_sim_run(rb_sim *s, rb_sample_fn sample, void *user, rb_progress_fn 
     int qhead = 0, qlen = 0;
     rb_integrator *it = NULL;
     rb_status st = RB_OK;
-    if (!q0 || !w0 || !a0 || !r || !rb || !M || !queue) {
+    if (!q0 || !w0 || !a0 || !r || !rb || !M || !queue || !ws) {
         st = rb_error_set(err, RB_ERR_NOMEM, "out of memory");
         goto done;
     }
@@ -273,7 +275,7 @@ rb_status rb_sim_run(rb_sim *s, rb_sample_fn sample, void *user, rb_progress_fn 
     if (d->sampled) rb_ppf_discretise(c->ppf_frequency, c->ppf_damping, c->sample_time, Phi, Gam);
 
     rb_sample row;
-    make_sample(d, 0.0, q0, w0, a0, r, &row);
+    make_sample(d, &held, 0.0, q0, w0, a0, r, &row, ws);
     if (sample && sample(user, &row)) {
         st = rb_error_set(err, RB_ERR_CANCELLED, "stopped by the caller at t = 0 s");
         reason = RB_STOP_CANCELLED;
@@ -297,12 +299,12 @@ rb_status rb_sim_run(rb_sim *s, rb_sample_fn sample, void *user, rb_progress_fn 
         /* sampling first: the measurement sees the state, the accelerations and the held inputs
            just before any update at this instant (the sampled-data analysis assumes the same) */
         if (ts <= te + eps) { /* sampling: measure with the state and accelerations now */
-            actuation act = {ts + c->delay, d->mef ? rb_dyn_mef_law(d, t, q, w, a) : 0.0, d->G * xf[0]};
+            actuation act = {ts + c->delay, d->mef ? rb_dyn_mef_law(d, t, q, w, a, &held) : 0.0, d->G * xf[0]};
             rb_digital_filter_step(Phi, Gam, xf, d->ppf ? q[d->itp] : 0.0);
             ksample++;
             if (c->delay <= eps) {
-                d->held_tau = act.tau;
-                d->held_moment = act.moment;
+                held.tau = act.tau;
+                held.moment = act.moment;
                 jumped = 1;
             } else {
                 queue[(qhead + qlen) % qcap] = act;
@@ -310,19 +312,19 @@ rb_status rb_sim_run(rb_sim *s, rb_sample_fn sample, void *user, rb_progress_fn 
             }
         }
         while (qlen && queue[qhead].t <= te + eps) { /* actuation */
-            d->held_tau = queue[qhead].tau;
-            d->held_moment = queue[qhead].moment;
+            held.tau = queue[qhead].tau;
+            held.moment = queue[qhead].moment;
             qhead = (qhead + 1) % qcap;
             qlen--;
             jumped = 1;
         }
         if (jumped) {
-            st = consistent_accel(d, t, q, w, a, r, rb, M, err);
-            if (st == RB_OK) st = rb_integrator_reinit(it, t, a, err);
+            st = consistent_accel(d, &held, t, q, w, a, r, rb, M, ws, err);
+            if (st == RB_OK) st = rb_integrator_reinit(it, t, a, &held, err);
             if (st != RB_OK) break;
         }
         if (tout <= te + eps) {
-            make_sample(d, t, q, w, a, r, &row);
+            make_sample(d, &held, t, q, w, a, r, &row, ws);
             if (d->sampled && d->ppf) row.filter_state = xf[0];
             if (sample && sample(user, &row)) {
                 st = rb_error_set(err, RB_ERR_CANCELLED, "stopped by the caller at t = %.9g s", t);
@@ -349,6 +351,7 @@ done:
     s->stats.wall_ms = now_ms() - wall0;
     rb_integrator_destroy(it);
     rb_bordered_destroy(M);
+    rb_dyn_work_destroy(ws);
     free(queue);
     free(q0);
     free(w0);
