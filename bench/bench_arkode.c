@@ -167,7 +167,8 @@ typedef struct problem {
     double *q0, *w0, *a0, *zero, *r, *rb;
     rb_bordered *M, *Mlu; /* mass matrix (band order) and its LU */
     rb_bordered *Ja, *Jb; /* dR/dq, dR/dw (band order), for the 2N band formulation */
-    double *qs, *ws;      /* q, w scratch of the 2N band formulation */
+    double *qs, *wv;      /* q, w scratch of the 2N band formulation */
+    rb_dyn_work *ws;      /* the residual's workspace */
     int qonly;            /* error weights on q only (ewt_fn) */
     double rtol, atol;
 } problem;
@@ -180,13 +181,14 @@ static void problem_destroy(problem *pb)
     rb_bordered_destroy(pb->Ja);
     rb_bordered_destroy(pb->Jb);
     free(pb->qs);
-    free(pb->ws);
+    free(pb->wv);
     free(pb->q0);
     free(pb->w0);
     free(pb->a0);
     free(pb->zero);
     free(pb->r);
     free(pb->rb);
+    rb_dyn_work_destroy(pb->ws);
     rb_dyn_destroy(pb->d);
     rb_fe_destroy(pb->fe);
     free(pb);
@@ -221,15 +223,16 @@ static problem *problem_create(int n)
     pb->Ja = rb_bordered_create(d->nb, d->kd, 0);
     pb->Jb = rb_bordered_create(d->nb, d->kd, 0);
     pb->qs = calloc((size_t)N, sizeof(double));
-    pb->ws = calloc((size_t)N, sizeof(double));
+    pb->wv = calloc((size_t)N, sizeof(double));
+    pb->ws = rb_dyn_work_create(d);
     if (!pb->q0 || !pb->w0 || !pb->a0 || !pb->zero || !pb->r || !pb->rb || !pb->M || !pb->Mlu || !pb->Ja ||
-        !pb->Jb || !pb->qs || !pb->ws ||
+        !pb->Jb || !pb->qs || !pb->wv || !pb->ws ||
         rb_dyn_initial_state(d, pb->q0, pb->w0, pb->a0, &err) != RB_OK) {
         problem_destroy(pb);
         return NULL;
     }
-    rb_dyn_partials(d, 0.0, pb->q0, pb->w0, pb->zero, 0.0, 0.0, 1.0, pb->M);
-    rb_dyn_partials(d, 0.0, pb->q0, pb->w0, pb->zero, 0.0, 0.0, 1.0, pb->Mlu);
+    rb_dyn_partials(d, 0.0, pb->q0, pb->w0, pb->zero, 0.0, 0.0, 1.0, pb->M, pb->ws);
+    rb_dyn_partials(d, 0.0, pb->q0, pb->w0, pb->zero, 0.0, 0.0, 1.0, pb->Mlu, pb->ws);
     if (rb_bordered_factor(pb->Mlu) != 0) {
         problem_destroy(pb);
         return NULL;
@@ -244,7 +247,7 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector yd, void *user)
     const int N = pb->N;
     const double *Y = N_VGetArrayPointer(y);
     double *D = N_VGetArrayPointer(yd);
-    rb_dyn_residual(pb->d, t, Y, Y + N, pb->zero, pb->r, NULL);
+    rb_dyn_residual(pb->d, t, Y, Y + N, pb->zero, NULL, pb->r, NULL, pb->ws);
     rb_dyn_to_band(pb->d, pb->r, pb->rb);
     rb_bordered_solve(pb->Mlu, pb->rb);
     rb_dyn_from_band(pb->d, pb->rb, D + N);
@@ -387,8 +390,8 @@ static int reduced_setup(SUNLinearSolver S, SUNMatrix Am)
     const sym_mat *m = Am->content;
     if (fabs(m->cI - 1.0) > 1e-14) return SUNLS_ILL_INPUT; /* only I - gamma J is supported */
     const double g = -m->cJ;
-    rb_dyn_partials(pb->d, m->t, m->y, m->y + pb->N, pb->zero, g * g, g, 1.0, c->S);
-    rb_dyn_partials(pb->d, m->t, m->y, m->y + pb->N, pb->zero, 1.0, 0.0, 0.0, c->A);
+    rb_dyn_partials(pb->d, m->t, m->y, m->y + pb->N, pb->zero, g * g, g, 1.0, c->S, pb->ws);
+    rb_dyn_partials(pb->d, m->t, m->y, m->y + pb->N, pb->zero, 1.0, 0.0, 0.0, c->A, pb->ws);
     c->gamma = g;
     return rb_bordered_factor(c->S) ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
 }
@@ -471,7 +474,7 @@ static void band2n_split(problem *pb, const double *Y)
     for (int k = 0; k < pb->N; k++) xb[k] = Y[2 * k];
     rb_dyn_from_band(pb->d, xb, pb->qs);
     for (int k = 0; k < pb->N; k++) xb[k] = Y[2 * k + 1];
-    rb_dyn_from_band(pb->d, xb, pb->ws);
+    rb_dyn_from_band(pb->d, xb, pb->wv);
 }
 
 static int band2n_rhs(sunrealtype t, N_Vector y, N_Vector yd, void *user)
@@ -481,7 +484,7 @@ static int band2n_rhs(sunrealtype t, N_Vector y, N_Vector yd, void *user)
     const double *Y = N_VGetArrayPointer(y);
     double *D = N_VGetArrayPointer(yd);
     band2n_split(pb, Y);
-    rb_dyn_residual(pb->d, t, pb->qs, pb->ws, pb->zero, pb->r, NULL);
+    rb_dyn_residual(pb->d, t, pb->qs, pb->wv, pb->zero, NULL, pb->r, NULL, pb->ws);
     rb_dyn_to_band(pb->d, pb->r, pb->rb);
     for (int k = 0; k < N; k++) {
         D[2 * k] = Y[2 * k + 1];
@@ -508,8 +511,8 @@ static int band2n_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void 
     problem *pb = user;
     const int N = pb->N, kd = pb->d->kd;
     band2n_split(pb, N_VGetArrayPointer(y));
-    rb_dyn_partials(pb->d, t, pb->qs, pb->ws, pb->zero, 1.0, 0.0, 0.0, pb->Ja);
-    rb_dyn_partials(pb->d, t, pb->qs, pb->ws, pb->zero, 0.0, 1.0, 0.0, pb->Jb);
+    rb_dyn_partials(pb->d, t, pb->qs, pb->wv, pb->zero, 1.0, 0.0, 0.0, pb->Ja, pb->ws);
+    rb_dyn_partials(pb->d, t, pb->qs, pb->wv, pb->zero, 0.0, 1.0, 0.0, pb->Jb, pb->ws);
     SUNMatZero(J);
     for (int i = 0; i < N; i++) {
         SM_ELEMENT_B(J, 2 * i, 2 * i + 1) = 1.0;
