@@ -660,7 +660,7 @@ int rb_stability_least_damped_lowest(const rb_stability *s, int k);
  * The cut-off frequency [rad/s] below which the closed-loop eigenvalues of (p, a) are "the K
  * lowest modes": the geometric middle of the gap between the K-th and (K+1)-th open-loop modes
  * (the rigid hub when MEF frees it, at 0; the PPF filter at omega_f; the undamped beam modes,
- * free hub with MEF, else clamped, of o's model at o's speed); half the (K+1)-th when the K-th
+ * free hub with MEF, else clamped, of a's model at a's speed); half the (K+1)-th when the K-th
  * is the rigid hub; +inf when there are only K. Fixed by the open loop, it does not switch where
  * two real roots merge into a pair (a count of eigenvalues does). RB_ERR_RANGE for k < 1.
  */
