@@ -32,7 +32,6 @@
 
 #define NE 2 /* exogenous inputs */
 #define NY 4 /* outputs */
-#define MAX_DELAY_SAMPLES 1000
 
 struct rb_sampled_fr {
     double T;
@@ -206,12 +205,12 @@ static rb_status sampled_options(const rb_params *p, const rb_sim_options *o, rb
     lo->tip_deflection = 0.0;
     long m;
     double delta;
-    rb_digital_delay_split(o->control.sample_time, o->control.delay, 1e-12 * o->duration, &m, &delta);
-    if (m + 1 > MAX_DELAY_SAMPLES)
+    rb_digital_delay_split(o->control.sample_time, o->control.delay, RB_EVENT_TOL * o->duration, &m, &delta);
+    if (m + 1 > RB_SAMPLED_MAX_DELAY)
         return rb_error_set(err, RB_ERR_RANGE,
                             "control.delay = %g s is %ld sample periods: the digital frequency response accepts at "
                             "most %d",
-                            o->control.delay, m, MAX_DELAY_SAMPLES - 1);
+                            o->control.delay, m, RB_SAMPLED_MAX_DELAY - 1);
     return RB_OK;
 }
 
@@ -239,7 +238,7 @@ rb_status rb_sampled_fr_create(const rb_params *p, const rb_sim_options *o, rb_s
         f->T = o->control.sample_time;
         Ee[(size_t)l->d->oa * NE + 0] = -1.0; /* the inputs enter the residual with -1 (equations.c) */
         Ee[(size_t)itp * NE + 1] = -1.0;
-        st = rb_sampled_loop_build(&s, l, &lo.control, 1e-12 * o->duration, Ee, NE, err);
+        st = rb_sampled_loop_build(&s, l, RB_EVENT_TOL * o->duration, Ee, NE, err);
         if (st == RB_OK) st = assemble(f, &s, itp, err);
     }
     rb_sampled_loop_release(&s);

@@ -151,7 +151,7 @@ static double *loop_matrix(const rb_params *p, const rb_sim_options *o, int *n, 
         }
     } else {
         sampled_loop s;
-        if (rb_sampled_loop_build(&s, l, &o->control, 1e-12 * o->duration, NULL, 0, NULL) == RB_OK) {
+        if (rb_sampled_loop_build(&s, l, RB_EVENT_TOL * o->duration, NULL, 0, NULL) == RB_OK) {
             *n = s.nz;
             A = calloc((size_t)s.nz * s.nz, sizeof *A);
             if (A && rb_sampled_closed_loop_map(&s, A, NULL) != RB_OK) {

@@ -7,6 +7,10 @@
 #include "control/linear.h"
 #include "rotbeam.h"
 
+/** The sampled-data analyses accept delays of at most RB_SAMPLED_MAX_DELAY - 1 sample periods
+    (the delay line has m + 1 stages). */
+#define RB_SAMPLED_MAX_DELAY 1000
+
 /* The pieces of the one-period map, in the order rb_sampled_loop_build builds them. */
 typedef struct sampled_loop {
     const rb_linear *l;
@@ -29,12 +33,13 @@ typedef struct sampled_loop {
 /**
  * The plant F, Gm, the one-period map Phi, Gam0, Gam1, the PPF filter's Phif, Gamf and the MEF
  * gains Kx, Kh, La of the digital loop of the linearisation l (made with rb_linear_create_ex,
- * sampled != 0) and the controller c, delay split with tolerance eps; with Ee (N x ne residual
+ * sampled != 0) and its digital controller (src/dynamics/digital.c: the same delay split with
+ * event tolerance eps, filter and command law as the simulation's); with Ee (N x ne residual
  * columns, row-major; NULL: none) also Gx and Game of exogenous inputs held from t_k to t_{k+1}
  * (no delay). Release s in any case.
  */
-rb_status rb_sampled_loop_build(sampled_loop *s, const rb_linear *l, const rb_control_options *c, double eps,
-                                const double *Ee, int ne, rb_error *err);
+rb_status rb_sampled_loop_build(sampled_loop *s, const rb_linear *l, double eps, const double *Ee, int ne,
+                                rb_error *err);
 void rb_sampled_loop_release(sampled_loop *s);
 
 /** The held inputs with input column k (s->it: the hub torque, s->im: the piezo moment) at 1. */

@@ -33,7 +33,6 @@
 #include "core/error.h"
 #include "linalg/expm.h"
 
-#define MAX_DELAY_SAMPLES 1000
 
 
 /* top-left n x n block P = e^{F tau} and top-right n x nu block Q of exp([F G; 0 0] tau) */
@@ -149,7 +148,14 @@ static void exogenous_split(sampled_loop *s)
     }
 }
 
-/* L_q, L_w, L_a of the MEF law by central differences, L_m by the unit held moment */
+/* the controller's torque command (rb_digital_command) from a measurement (q, w, a) with u held */
+static double torque_command(const rb_dyn *d, const double *q, const double *w, const double *a, const rb_dyn_held *u)
+{
+    const double xf[2] = {0.0, 0.0};
+    return rb_digital_command(d, xf, 0.0, q, w, a, u).tau;
+}
+
+/* L_q, L_w, L_a of the MEF command by central differences, L_m by the unit held moment */
 static double mef_linear_law(const rb_dyn *d, int N, double *q, double *w, double *a, double *L[3], int with_moment)
 {
     for (int j = 0; j < N; j++) {
@@ -157,9 +163,9 @@ static double mef_linear_law(const rb_dyn *d, int N, double *q, double *w, doubl
         for (int g = 0; g < 3; g++) {
             const double x0 = v[g][j], h = 1e-6 * (1.0 + fabs(x0));
             v[g][j] = x0 + h;
-            const double fp = rb_dyn_mef_law(d, 0.0, q, w, a, NULL);
+            const double fp = torque_command(d, q, w, a, NULL);
             v[g][j] = x0 - h;
-            const double fm = rb_dyn_mef_law(d, 0.0, q, w, a, NULL);
+            const double fm = torque_command(d, q, w, a, NULL);
             v[g][j] = x0;
             L[g][j] = (fp - fm) / (2.0 * h);
         }
@@ -167,8 +173,8 @@ static double mef_linear_law(const rb_dyn *d, int N, double *q, double *w, doubl
     double Lm = 0.0;
     if (with_moment) {
         const rb_dyn_held unit = {0.0, 1.0};
-        const double f0 = rb_dyn_mef_law(d, 0.0, q, w, a, NULL);
-        Lm = rb_dyn_mef_law(d, 0.0, q, w, a, &unit) - f0;
+        const double f0 = torque_command(d, q, w, a, NULL);
+        Lm = torque_command(d, q, w, a, &unit) - f0;
     }
     return Lm;
 }
@@ -216,7 +222,7 @@ static void command_rows(const sampled_loop *s, double *U)
         for (int j = 0; j < n; j++) U[(size_t)k * nz + j] = s->Kx[(size_t)k * n + j];
         for (int j = 0; j < nu; j++) U[(size_t)k * nz + hlast + j] += s->Kh[(size_t)k * nu + j];
     }
-    if (s->im >= 0) U[(size_t)s->im * nz + of] = s->d->G;
+    if (s->im >= 0) U[(size_t)s->im * nz + of] = s->d->G; /* the moment command G xf_k[0] */
 }
 
 /* the closed-loop map Z (nz x nz, zeroed) of z_k */
@@ -258,16 +264,29 @@ rb_status rb_sampled_closed_loop_map(const sampled_loop *s, double *Z, rb_error 
     return RB_OK;
 }
 
-/* sizes, the delay split and the work arrays of the loop of l */
-static rb_status loop_init(sampled_loop *s, const rb_linear *l, const rb_control_options *c, double eps, int ne,
-                           rb_error *err)
+/* the period, delay split and PPF filter of the digital controller of d (digital.c) */
+static rb_status controller_of(sampled_loop *s, const rb_dyn *d, double eps, rb_error *err)
+{
+    rb_digital dc;
+    const rb_status st = rb_digital_init(&dc, d, eps, err);
+    s->T = dc.T;
+    s->m = dc.m; /* checked by the caller */
+    s->delta = dc.delta;
+    memcpy(s->Phif, dc.Phi, sizeof s->Phif);
+    memcpy(s->Gamf, dc.Gam, sizeof s->Gamf);
+    rb_digital_release(&dc);
+    return st;
+}
+
+/* sizes, the controller and the work arrays of the loop of l */
+static rb_status loop_init(sampled_loop *s, const rb_linear *l, double eps, int ne, rb_error *err)
 {
     memset(s, 0, sizeof *s);
     s->ne = ne;
     s->l = l;
     s->d = l->d;
-    s->T = c->sample_time;
-    rb_digital_delay_split(s->T, c->delay, eps, &s->m, &s->delta); /* m checked by the caller */
+    rb_status st = controller_of(s, l->d, eps, err);
+    if (st != RB_OK) return st;
     const rb_dyn *d = l->d;
     s->N = l->N;
     s->n = 2 * s->N;
@@ -293,7 +312,6 @@ static rb_status loop_init(sampled_loop *s, const rb_linear *l, const rb_control
     s->La = calloc((size_t)s->N, sizeof *s->La);
     if (!s->F || !s->Gm || !s->Phi || !s->Gam0 || !s->Gam1 || !s->Kx || !s->Kh || !s->La)
         return rb_error_set(err, RB_ERR_NOMEM, "out of memory (sampled-data analysis, %d states)", s->nz);
-    if (s->nf) rb_ppf_discretise(c->ppf_frequency, c->ppf_damping, s->T, s->Phif, s->Gamf);
     return RB_OK;
 }
 
@@ -311,10 +329,10 @@ void rb_sampled_loop_release(sampled_loop *s)
     free(s->Kh);
 }
 
-rb_status rb_sampled_loop_build(sampled_loop *s, const rb_linear *l, const rb_control_options *c, double eps,
-                                const double *Ee, int ne, rb_error *err)
+rb_status rb_sampled_loop_build(sampled_loop *s, const rb_linear *l, double eps, const double *Ee, int ne,
+                                rb_error *err)
 {
-    rb_status st = loop_init(s, l, c, eps, Ee ? ne : 0, err);
+    rb_status st = loop_init(s, l, eps, Ee ? ne : 0, err);
     if (st == RB_OK) st = plant_with_inputs(s, Ee, err);
     if (st == RB_OK) st = one_period(s, err);
     if (st == RB_OK && s->ne) exogenous_split(s);
@@ -378,16 +396,16 @@ rb_status rb_sampled_eigenvalues(const rb_params *p, const rb_sim_options *o, in
     *zre = *zim = NULL;
     if (!(o->control.sample_time > 0))
         return rb_error_set(err, RB_ERR_INVALID, "sampled-data analysis needs control.sample_time > 0");
-    /* an actuation within the simulation's event tolerance (1e-12 output.duration, sim.c) of a
+    /* an actuation within the simulation's event tolerance (RB_EVENT_TOL output.duration) of a
        sampling instant counts as at that instant */
-    const double eps = 1e-12 * o->duration;
+    const double eps = RB_EVENT_TOL * o->duration;
     long m;
     double delta;
     rb_digital_delay_split(o->control.sample_time, o->control.delay, eps, &m, &delta);
-    if (m + 1 > MAX_DELAY_SAMPLES)
+    if (m + 1 > RB_SAMPLED_MAX_DELAY)
         return rb_error_set(err, RB_ERR_RANGE,
                             "control.delay = %g s is %ld sample periods: the sampled-data analysis accepts at most %d",
-                            o->control.delay, m, MAX_DELAY_SAMPLES - 1);
+                            o->control.delay, m, RB_SAMPLED_MAX_DELAY - 1);
     rb_linear *l = NULL;
     rb_status st = rb_linear_create_ex(p, o, 1, &l, err);
     if (st != RB_OK) return st;
@@ -397,7 +415,7 @@ rb_status rb_sampled_eigenvalues(const rb_params *p, const rb_sim_options *o, in
     }
     sampled_loop s;
     double *Z = NULL;
-    st = rb_sampled_loop_build(&s, l, &o->control, eps, NULL, 0, err);
+    st = rb_sampled_loop_build(&s, l, eps, NULL, 0, err);
     if (st == RB_OK && !(Z = calloc((size_t)s.nz * s.nz, sizeof *Z)))
         st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (sampled-data analysis, %d states)", s.nz);
     if (st == RB_OK) st = rb_sampled_closed_loop_map(&s, Z, err);

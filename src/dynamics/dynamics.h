@@ -117,6 +117,52 @@ void rb_dyn_mef_partials(const rb_dyn *d, double t, const double *q, const doubl
 rb_status rb_dyn_ppf_compliance(const rb_fe *fe, int itheta, double *c, rb_error *err);
 
 /* digital.c: the digital controller shared by sim.c and the sampled-data analysis */
+
+/** Events (samples, actuations, breakpoints, output times) closer than RB_EVENT_TOL times
+    output.duration are simultaneous: an actuation that close to a sampling instant is at it. */
+#define RB_EVENT_TOL 1e-12
+
+/** A command of the digital controller: the inputs u to hold from time t on. */
+typedef struct rb_digital_cmd {
+    double t;
+    rb_dyn_held u;
+} rb_digital_cmd;
+
+/**
+ * The digital controller (control.sample_time = T > 0) of a model: at t_k = k T it measures the
+ * state and the accelerations just before any update at t_k, computes the command
+ * (rb_digital_command: the MEF law with the inputs held then, the PPF moment G xf[0]), advances
+ * the zero-order-hold PPF filter xf with theta(l_p), and holds the command from t_k + delay on.
+ * The simulation runs it (rb_digital_next_event, rb_digital_update); the sampled-data analyses
+ * take its delay split, filter and command law (src/control/sampled_stability.c).
+ */
+typedef struct rb_digital {
+    int on;                /**< d->sampled: a digital PPF and/or MEF */
+    double T, delay, eps;  /**< period, actuation delay, event tolerance [s] */
+    long m;                /**< delay = m T + delta, 0 <= delta < T (rb_digital_delay_split) */
+    double delta;
+    double Phi[4], Gam[2]; /**< the PPF filter over one period (rb_ppf_discretise) */
+    long k;                /**< samples taken */
+    double xf[2];          /**< filter state [eta, eta'] */
+    rb_dyn_held held;      /**< the inputs held now */
+    rb_digital_cmd *queue; /**< commands waiting for their actuation (ring of cap) */
+    int cap, head, len;
+} rb_digital;
+
+/** The controller of d (off unless d->sampled) with event tolerance eps, nothing held, no
+    sample taken; release it with rb_digital_release in any case. */
+rb_status rb_digital_init(rb_digital *c, const rb_dyn *d, double eps, rb_error *err);
+void rb_digital_release(rb_digital *c);
+/** The command computed from a measurement at (t, q, w, a) with the inputs u held then and the
+    filter state xf (before its update). */
+rb_dyn_held rb_digital_command(const rb_dyn *d, const double xf[2], double t, const double *q, const double *w,
+                               const double *a, const rb_dyn_held *u);
+/** The time of the next sample or actuation (INFINITY: none). */
+double rb_digital_next_event(const rb_digital *c);
+/** At time t, reached for the event time te: takes the sample due (k T <= te + eps) from (q, w, a),
+    then applies the commands due; returns 1 when the held inputs changed (a jump: restart). */
+int rb_digital_update(rb_digital *c, const rb_dyn *d, double t, double te, const double *q, const double *w,
+                      const double *a);
 /**
  * Zero-order-hold discretisation over h of the PPF filter eta'' + 2 xi w eta' + w^2 eta = w^2 y:
  * [eta; eta']_{k+1} = Phi [eta; eta']_k + Gam y_k (Phi row-major 2 x 2).

@@ -230,134 +230,121 @@ const char *rb_stop_reason_name(rb_stop_reason r)
     return "unknown";
 }
 
-typedef struct actuation {
-    double t, tau, moment;
-} actuation;
+/* what one run works with */
+typedef struct run_work {
+    double *q0, *w0, *a0, *r, *rb;
+    rb_bordered *M;
+    rb_dyn_work *ws;
+    rb_digital dc; /* the digital controller (off without one): the held inputs are dc.held */
+    rb_integrator *it;
+} run_work;
+
+/* the caller's callbacks */
+typedef struct run_io {
+    rb_sample_fn sample;
+    void *user;
+    rb_progress_fn progress;
+    void *puser;
+} run_io;
+
+static void run_end(run_work *rw)
+{
+    rb_integrator_destroy(rw->it);
+    rb_bordered_destroy(rw->M);
+    rb_dyn_work_destroy(rw->ws);
+    rb_digital_release(&rw->dc);
+    free(rw->q0);
+    free(rw->w0);
+    free(rw->a0);
+    free(rw->r);
+    free(rw->rb);
+}
+
+/* the work space, the initial state, the integrator and the controller of a run of s */
+static rb_status run_begin(const rb_sim *s, double eps, run_work *rw, rb_error *err)
+{
+    const rb_dyn *d = s->d;
+    const size_t N = (size_t)d->N;
+    memset(rw, 0, sizeof *rw);
+    rw->q0 = malloc(N * sizeof *rw->q0);
+    rw->w0 = malloc(N * sizeof *rw->w0);
+    rw->a0 = malloc(N * sizeof *rw->a0);
+    rw->r = malloc(N * sizeof *rw->r);
+    rw->rb = malloc(N * sizeof *rw->rb);
+    rw->M = rb_bordered_create(d->nb, d->kd, d->has_hub);
+    rw->ws = rb_dyn_work_create(d);
+    const rb_status dst = rb_digital_init(&rw->dc, d, eps, NULL);
+    if (!rw->q0 || !rw->w0 || !rw->a0 || !rw->r || !rw->rb || !rw->M || !rw->ws || dst != RB_OK)
+        return rb_error_set(err, RB_ERR_NOMEM, "out of memory");
+    rb_status st = rb_dyn_initial_state(d, rw->q0, rw->w0, rw->a0, err);
+    if (st == RB_OK) st = rb_integrator_create(d, rw->q0, rw->w0, rw->a0, &rw->it, err);
+    return st;
+}
+
+/* the row at t to the caller (progress too, except at t = 0); a cancel sets *reason */
+static rb_status output_row(const rb_sim *s, run_work *rw, const run_io *io, double t, const double *q,
+                            const double *w, const double *a, rb_stop_reason *reason, rb_error *err)
+{
+    const rb_dyn *d = s->d;
+    rb_sample row;
+    make_sample(d, &rw->dc.held, t, q, w, a, rw->r, &row, rw->ws);
+    if (d->sampled && d->ppf) row.filter_state = rw->dc.xf[0]; /* 0 at t = 0 */
+    if (io->sample && io->sample(io->user, &row)) {
+        *reason = RB_STOP_CANCELLED;
+        return rb_error_set(err, RB_ERR_CANCELLED, "stopped by the caller at t = %.9g s", t);
+    }
+    if (t > 0.0 && io->progress && io->progress(io->puser, t / s->o.duration)) {
+        *reason = RB_STOP_CANCELLED;
+        return rb_error_set(err, RB_ERR_CANCELLED, "cancelled at t = %.9g s", t);
+    }
+    return RB_OK;
+}
 
 /*
- * The output loop. Ideal controllers live inside the residual and IDA interpolates the output
- * times. A digital controller (control.sample_time = Ts > 0) samples the state at k Ts
- * (hub angle and speed, root reactions with the current accelerations and held inputs, theta(l_p);
- * before any actuation due at the same instant), advances
- * the zero-order-hold discretisation of the PPF filter, and applies the hub torque and piezo
- * moment at k Ts + delay, held until the next update; IDA stops exactly at each such event and
- * restarts with consistent accelerations.
+ * The output loop. Ideal controllers live inside the residual and the integrator interpolates
+ * the output times. A digital controller (control.sample_time = Ts > 0, digital.c) samples the
+ * state at k Ts (before any actuation due at the same instant), advances its filter and applies
+ * the command at k Ts + delay, held until the next update; the integrator stops exactly at each
+ * such event and restarts with consistent accelerations.
  */
 rb_status rb_sim_run(rb_sim *s, rb_sample_fn sample, void *user, rb_progress_fn progress, void *puser,
                      rb_error *err)
 {
     if (!s) return rb_error_set(err, RB_ERR_INVALID, "rb_sim_run: NULL argument");
     const rb_dyn *d = s->d;
-    const int N = d->N;
-    const rb_control_options *c = &s->o.control;
     memset(&s->stats, 0, sizeof s->stats);
     const double wall0 = now_ms();
     rb_stop_reason reason = RB_STOP_NONE;
-    rb_dyn_held held = {0.0, 0.0};
-    rb_dyn_work *ws = rb_dyn_work_create(d);
-    double *q0 = malloc((size_t)N * sizeof *q0), *w0 = malloc((size_t)N * sizeof *w0);
-    double *a0 = malloc((size_t)N * sizeof *a0), *r = malloc((size_t)N * sizeof *r);
-    double *rb = malloc((size_t)N * sizeof *rb);
-    rb_bordered *M = rb_bordered_create(d->nb, d->kd, d->has_hub);
-    const int qcap = d->sampled ? (int)ceil(c->delay / c->sample_time) + 3 : 1;
-    actuation *queue = malloc((size_t)qcap * sizeof *queue);
-    int qhead = 0, qlen = 0;
-    rb_integrator *it = NULL;
-    rb_status st = RB_OK;
-    if (!q0 || !w0 || !a0 || !r || !rb || !M || !queue || !ws) {
-        st = rb_error_set(err, RB_ERR_NOMEM, "out of memory");
-        goto done;
-    }
-    st = rb_dyn_initial_state(d, q0, w0, a0, err);
-    if (st == RB_OK) st = rb_integrator_create(d, q0, w0, a0, &it, err);
-    if (st != RB_OK) goto done;
-    double Phi[4] = {0}, Gam[2] = {0}, xf[2] = {0, 0};
-    if (d->sampled) rb_ppf_discretise(c->ppf_frequency, c->ppf_damping, c->sample_time, Phi, Gam);
-
-    rb_sample row;
-    make_sample(d, &held, 0.0, q0, w0, a0, r, &row, ws);
-    if (sample && sample(user, &row)) {
-        st = rb_error_set(err, RB_ERR_CANCELLED, "stopped by the caller at t = 0 s");
-        reason = RB_STOP_CANCELLED;
-        goto done;
-    }
-    const double T = s->o.duration, h = s->o.step, eps = 1e-12 * T;
-    double t = 0.0, *q = q0, *w = w0, *a = a0;
-    long kout = 1, ksample = 0;
-    for (;;) {
+    const double T = s->o.duration, h = s->o.step, eps = RB_EVENT_TOL * T;
+    const run_io io = {sample, user, progress, puser};
+    run_work rw;
+    rb_status st = run_begin(s, eps, &rw, err);
+    if (st == RB_OK) st = output_row(s, &rw, &io, 0.0, rw.q0, rw.w0, rw.a0, &reason, err);
+    double t = 0.0, *q = rw.q0, *w = rw.w0, *a = rw.a0;
+    long kout = 1;
+    while (st == RB_OK && reason == RB_STOP_NONE) {
         double tout = kout * h;
         if (tout > T || T - tout < 1e-9 * h) tout = T;
-        const double ts = d->sampled ? ksample * c->sample_time : INFINITY;
-        const double ta = qlen ? queue[qhead].t : INFINITY;
-        const double te = fmin(tout, fmin(ts, ta));
-        const double tstop = fmin(fmin(ts, ta), next_breakpoint(&s->o, t, eps));
-        if (te > t + eps) {
-            st = rb_integrator_advance(it, te, tstop, &t, &q, &w, &a, err);
-            if (st != RB_OK) break;
+        const double tn = rb_digital_next_event(&rw.dc), te = fmin(tout, tn);
+        const double tstop = fmin(tn, next_breakpoint(&s->o, t, eps));
+        if (te > t + eps) st = rb_integrator_advance(rw.it, te, tstop, &t, &q, &w, &a, err);
+        if (st == RB_OK && rb_digital_update(&rw.dc, d, t, te, q, w, a)) {
+            st = consistent_accel(d, &rw.dc.held, t, q, w, a, rw.r, rw.rb, rw.M, rw.ws, err);
+            if (st == RB_OK) st = rb_integrator_reinit(rw.it, t, a, &rw.dc.held, err);
         }
-        int jumped = 0;
-        /* sampling first: the measurement sees the state, the accelerations and the held inputs
-           just before any update at this instant (the sampled-data analysis assumes the same) */
-        if (ts <= te + eps) { /* sampling: measure with the state and accelerations now */
-            actuation act = {ts + c->delay, d->mef ? rb_dyn_mef_law(d, t, q, w, a, &held) : 0.0, d->G * xf[0]};
-            rb_digital_filter_step(Phi, Gam, xf, d->ppf ? q[d->itp] : 0.0);
-            ksample++;
-            if (c->delay <= eps) {
-                held.tau = act.tau;
-                held.moment = act.moment;
-                jumped = 1;
-            } else {
-                queue[(qhead + qlen) % qcap] = act;
-                qlen++;
-            }
-        }
-        while (qlen && queue[qhead].t <= te + eps) { /* actuation */
-            held.tau = queue[qhead].tau;
-            held.moment = queue[qhead].moment;
-            qhead = (qhead + 1) % qcap;
-            qlen--;
-            jumped = 1;
-        }
-        if (jumped) {
-            st = consistent_accel(d, &held, t, q, w, a, r, rb, M, ws, err);
-            if (st == RB_OK) st = rb_integrator_reinit(it, t, a, &held, err);
-            if (st != RB_OK) break;
-        }
-        if (tout <= te + eps) {
-            make_sample(d, &held, t, q, w, a, r, &row, ws);
-            if (d->sampled && d->ppf) row.filter_state = xf[0];
-            if (sample && sample(user, &row)) {
-                st = rb_error_set(err, RB_ERR_CANCELLED, "stopped by the caller at t = %.9g s", t);
-                reason = RB_STOP_CANCELLED;
-                break;
-            }
-            if (progress && progress(puser, t / T)) {
-                st = rb_error_set(err, RB_ERR_CANCELLED, "cancelled at t = %.9g s", t);
-                reason = RB_STOP_CANCELLED;
-                break;
-            }
-            if (tout >= T) {
-                reason = RB_STOP_DONE;
-                break;
-            }
-            rb_integrator_mark(it);
+        if (st != RB_OK || tout > te + eps) continue;
+        st = output_row(s, &rw, &io, t, q, w, a, &reason, err);
+        if (st == RB_OK && tout >= T) reason = RB_STOP_DONE;
+        if (st == RB_OK && reason == RB_STOP_NONE) {
+            rb_integrator_mark(rw.it);
             kout++;
         }
     }
-done:
-    if (it) rb_integrator_stats(it, &s->stats);
+    if (rw.it) rb_integrator_stats(rw.it, &s->stats);
     if (reason != RB_STOP_NONE) s->stats.stop_reason = reason;
     else if (st != RB_OK && s->stats.stop_reason == RB_STOP_NONE) s->stats.stop_reason = RB_STOP_FAILED;
     s->stats.wall_ms = now_ms() - wall0;
-    rb_integrator_destroy(it);
-    rb_bordered_destroy(M);
-    rb_dyn_work_destroy(ws);
-    free(queue);
-    free(q0);
-    free(w0);
-    free(a0);
-    free(r);
-    free(rb);
+    run_end(&rw);
     return st;
 }
 
