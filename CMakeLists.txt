@@ -71,7 +71,7 @@ set_target_properties(rotbeam_shared PROPERTIES OUTPUT_NAME rotbeam VERSION ${PR
 # ---- the command-line tool ---------------------------------------------------------------
 # The program links the library and what every command needs; plotting (PLplot), MPI and .mat
 # output (libmatio, with HDF5, curl and TLS behind it) are modules opened with dlopen by the
-# commands that use them (cli/module.h): `rotbeam version` maps 14 shared libraries, not 66.
+# commands that use them (cli/module.h): `rotbeam version` maps 11 shared libraries, not 66.
 # The modules take the program's symbols (atomic_file_*, rb_*) from its dynamic symbol table
 # (ENABLE_EXPORTS), so the program holds every object of the library.
 file(GLOB ROTBEAM_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.c)
@@ -101,7 +101,28 @@ target_compile_definitions(rotbeam_cli PRIVATE ${ROTBEAM_MODULE_DEFS}
 # OpenMP: `rotbeam paper` runs its independent simulations in parallel (the library is
 # thread-safe); OpenBLAS only for <cblas.h> (openblas_set_num_threads).
 find_package(OpenMP REQUIRED COMPONENTS C)
-target_link_libraries(rotbeam_cli PRIVATE ${ROTBEAM_LIB_DEPS} PkgConfig::OPENBLAS OpenMP::OpenMP_C
+# Start-up (README, "What the program loads"): the program links LAPACKE and OpenBLAS statically
+# (liblapacke.a, libopenblas.a, kept out of its dynamic symbol table). Mapping and relocating the
+# shared libopenblas.so.0 (36 MB, 15 000 symbols) costs ~4 ms at every start, and the shared
+# liblapacke.so.3 maps Debian's separate liblapack.so.3 (7 MB), libblas.so.3 and libtmglib as
+# well (~3 ms). The library (librotbeam.a/.so) keeps the shared ones. ROTBEAM_STATIC_BLAS=OFF
+# (or no static archives found): the program links the shared ones too.
+option(ROTBEAM_STATIC_BLAS "Link the program with the static liblapacke.a and libopenblas.a" ON)
+set(ROTBEAM_CLI_DEPS ${ROTBEAM_LIB_DEPS} PkgConfig::OPENBLAS)
+if(ROTBEAM_STATIC_BLAS)
+  find_library(ROTBEAM_LAPACKE_STATIC NAMES liblapacke.a HINTS ${LAPACKE_LIBRARY_DIRS})
+  find_library(ROTBEAM_OPENBLAS_STATIC NAMES libopenblas.a HINTS ${OPENBLAS_LIBRARY_DIRS} NO_DEFAULT_PATH)
+  find_library(ROTBEAM_GFORTRAN NAMES gfortran libgfortran.so.5)
+endif()
+if(ROTBEAM_STATIC_BLAS AND ROTBEAM_LAPACKE_STATIC AND ROTBEAM_OPENBLAS_STATIC AND ROTBEAM_GFORTRAN)
+  list(REMOVE_ITEM ROTBEAM_CLI_DEPS PkgConfig::LAPACKE PkgConfig::OPENBLAS)
+  list(APPEND ROTBEAM_CLI_DEPS ${ROTBEAM_LAPACKE_STATIC} ${ROTBEAM_OPENBLAS_STATIC} ${ROTBEAM_GFORTRAN} Threads::Threads)
+  find_package(Threads REQUIRED)
+  target_include_directories(rotbeam_cli PRIVATE ${LAPACKE_INCLUDE_DIRS} ${OPENBLAS_INCLUDE_DIRS})
+  target_link_options(rotbeam_cli PRIVATE -Wl,--exclude-libs,liblapacke.a:libopenblas.a)
+  message(STATUS "rotbeam: the program links liblapacke.a and libopenblas.a statically")
+endif()
+target_link_libraries(rotbeam_cli PRIVATE ${ROTBEAM_CLI_DEPS} OpenMP::OpenMP_C
                       ${CMAKE_DL_LIBS} m)
 # rotbeam_module(TARGET NAME SOURCES...): the module NAME.so of the program (cli/module.h).
 function(rotbeam_module target name)
