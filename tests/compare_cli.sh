@@ -229,7 +229,7 @@ EOF
 n=0
 ndiff=0
 mask() { sed -E "s#$1#DIR#g" | sed -E 's/[0-9.e+-]+ s wall/X s wall/g; s/[0-9.e+-]+ cases\/s/X cases\/s/g;
-    s/[0-9]+ threads?/N threads/g; s/in [0-9.e+-]+ s\b/in X s/g'; }
+    s/[0-9]+ threads?/N threads/g; s/in [0-9.e+-]+ s\b/in X s/g; s/[0-9.]+ ms integrating/X ms integrating/g'; }
 run_one() { # BINARY DIR WORDS...
     local bin=$1 dir=$2
     shift 2

@@ -61,6 +61,13 @@ void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w
 void rb_dyn_energy(const rb_dyn *d, double t, const double *q, const double *w, double *energy,
                    double *momentum);
 
+/* output_quantities.c */
+/** For an output row: the hub load of rb_dyn_residual, the energy and momentum of rb_dyn_energy
+    (the same numbers), with the products they share computed once; h: rb_dyn_hub's state at
+    (t, q, w, a). Each output may be NULL. */
+void rb_dyn_output_quantities(const rb_dyn *d, const rb_hub_state *h, const double *q, const double *w,
+                              const double *a, double *hub_load, double *energy, double *momentum);
+
 /* jacobian.c */
 /**
  * S = ca dR/dq + cb dR/dw + cm dR/dw' at (t, q, w, a), assembled into the bordered band

@@ -155,14 +155,16 @@ rb_status rb_sim_create(const rb_params *p, const rb_sim_options *o, rb_sim **ou
     return RB_OK;
 }
 
+/* One output row: each product of the hub load, the energy and the momentum once
+   (output_quantities.c); the hub load only with a prescribed motion, where it is the torque. */
 static void make_sample(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
-                        double *r, rb_sample *out)
+                        rb_sample *out)
 {
     memset(out, 0, sizeof *out);
     rb_hub_state h;
     rb_dyn_hub(d, t, q, w, a, &h);
     double load = 0.0;
-    rb_dyn_residual(d, t, q, w, a, r, &load);
+    rb_dyn_output_quantities(d, &h, q, w, a, &load, &out->energy, &out->angular_momentum);
     out->t = t;
     out->tip_deflection = q[d->ov + d->nv - 2];
     out->tip_axial = d->has_u ? q[d->ou + d->nu - 1] : 0.0;
@@ -171,7 +173,6 @@ static void make_sample(const rb_dyn *d, double t, const double *q, const double
     out->hub_acceleration = h.accel;
     out->hub_torque = d->has_hub ? rb_dyn_hub_torque(d, t, q, w, a) : load;
     rb_dyn_root_forces(d, t, q, w, a, &out->root_shear, &out->root_moment);
-    rb_dyn_energy(d, t, q, w, &out->energy, &out->angular_momentum);
     out->ppf_moment = rb_dyn_piezo_moment(d, q);
     out->filter_state = d->has_eta ? q[d->oe] : 0.0; /* digital filter: set by the run loop */
     out->mef_torque = d->mef ? out->hub_torque : 0.0;
@@ -273,7 +274,7 @@ rb_status rb_sim_run(rb_sim *s, rb_sample_fn sample, void *user, rb_progress_fn 
     if (d->sampled) rb_ppf_discretise(c->ppf_frequency, c->ppf_damping, c->sample_time, Phi, Gam);
 
     rb_sample row;
-    make_sample(d, 0.0, q0, w0, a0, r, &row);
+    make_sample(d, 0.0, q0, w0, a0, &row);
     if (sample && sample(user, &row)) {
         st = rb_error_set(err, RB_ERR_CANCELLED, "stopped by the caller at t = 0 s");
         reason = RB_STOP_CANCELLED;
@@ -322,7 +323,7 @@ rb_status rb_sim_run(rb_sim *s, rb_sample_fn sample, void *user, rb_progress_fn 
             if (st != RB_OK) break;
         }
         if (tout <= te + eps) {
-            make_sample(d, t, q, w, a, r, &row);
+            make_sample(d, t, q, w, a, &row);
             if (d->sampled && d->ppf) row.filter_state = xf[0];
             if (sample && sample(user, &row)) {
                 st = rb_error_set(err, RB_ERR_CANCELLED, "stopped by the caller at t = %.9g s", t);
