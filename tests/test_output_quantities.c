@@ -45,6 +45,8 @@ static void check_states(const rb_dyn *d, const char *what)
     assert_non_null(w);
     assert_non_null(a);
     assert_non_null(r);
+    rb_dyn_work *ws = rb_dyn_work_create(d);
+    assert_non_null(ws);
     uint64_t seed = 12345;
     for (int trial = 0; trial < 20; trial++) {
         const double t = 5.0 * (uniform(&seed) + 1.0), scale = trial % 2 ? 1e-3 : 0.3;
@@ -54,19 +56,21 @@ static void check_states(const rb_dyn *d, const char *what)
             a[i] = scale * 100 * uniform(&seed);
         }
         double load = NAN, energy = NAN, momentum = NAN, load2 = NAN, energy2 = NAN, momentum2 = NAN;
-        rb_dyn_residual(d, t, q, w, a, r, &load);
-        rb_dyn_energy(d, t, q, w, &energy, &momentum);
+        const rb_dyn_held held = {0.3 * uniform(&seed), 0.2 * uniform(&seed)}; /* they do not enter the load */
+        rb_dyn_residual(d, t, q, w, a, trial % 3 ? &held : NULL, r, &load, ws);
+        rb_dyn_energy(d, t, q, w, &energy, &momentum, ws);
         rb_hub_state h;
         rb_dyn_hub(d, t, q, w, a, &h);
-        rb_dyn_output_quantities(d, &h, q, w, a, &load2, &energy2, &momentum2);
+        rb_dyn_output_quantities(d, &h, q, w, a, &load2, &energy2, &momentum2, ws);
         same_bits(load2, load, what, "hub load");
         same_bits(energy2, energy, what, "energy");
         same_bits(momentum2, momentum, what, "angular momentum");
         assert_true(load != 0.0 && energy != 0.0); /* the states exercise every term */
         double e3 = NAN;
-        rb_dyn_output_quantities(d, &h, q, w, a, NULL, &e3, NULL); /* outputs may be NULL */
+        rb_dyn_output_quantities(d, &h, q, w, a, NULL, &e3, NULL, ws); /* outputs may be NULL */
         same_bits(e3, energy, what, "energy alone");
     }
+    rb_dyn_work_destroy(ws);
     free(q);
     free(w);
     free(a);

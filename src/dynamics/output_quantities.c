@@ -10,13 +10,14 @@
 #include "dynamics/dynamics.h"
 
 void rb_dyn_output_quantities(const rb_dyn *d, const rb_hub_state *h, const double *q, const double *w,
-                              const double *a, double *hub_load, double *energy, double *momentum)
+                              const double *a, double *hub_load, double *energy, double *momentum,
+                              rb_dyn_work *ws)
 {
     const rb_fe *fe = d->fe;
     const int nu = d->nu, nv = d->nv;
     const double b = h->speed, g = h->accel;
     const double *v = q + d->ov, *vd = w + d->ov, *va = a + d->ov;
-    double *t1 = d->w1, *t2 = d->w2;
+    double *t1 = ws->t1, *t2 = ws->t2;
 
     rb_band_matvec(d->D, v, t1); /* (Mv - Kg) v */
     double m_a = fe->Ib + rb_vec_dot(v, t1, nv);
