@@ -12,7 +12,7 @@
  *     against a tight Radau run (rtol 1e-11), which BDF at its tightest confirms to its accuracy.
  *  4. CLI overhead at n = 16, default tolerances: the whole `rotbeam simulate` process against
  *     the library's integration with and without the output rows.
- * Usage: bench_sim [--quick] [--python /usr/bin/python3] [--script bench/scipy_reference.py]
+ * Usage: bench_sim [--quick] [--cli (sections 4 and 5 only)] [--python /usr/bin/python3] [--script bench/scipy_reference.py]
  */
 #include <cblas.h>
 #include <math.h>
@@ -469,17 +469,22 @@ static void cli_process_overhead(void)
         }
     }
     integration = lib[2];
-    for (int r = 0; r < 5; r++) {
-        if (r < 2) {
-            printf("  %-34s %7.1f ms\n", names[r], 1e3 * wall[r]);
-            continue;
-        }
-        const double overhead = wall[r] - integration;
-        printf("  %-34s %7.1f ms whole, library %6.1f ms (integration alone %.1f ms): CLI overhead %6.1f ms "
-               "= %.2f x the integration%s\n",
-               names[r], 1e3 * wall[r], 1e3 * lib[r], 1e3 * integration, 1e3 * overhead, overhead / integration,
-               overhead < integration ? "" : " (target < 1 NOT met)");
+    /* The parts of the overhead, from differences of the runs: start-up and exit = the version
+       process; set-up (model file, FE assembly, round-off check, outputs) = the 2-row run less the
+       start-up and the library; the library's output sampling = its time at r rows less at 2;
+       the CLI's rows (CSV formatting and writing) = the rest of the growth with the rows. */
+    const double startup = wall[0], setup = wall[2] - wall[0] - lib[2];
+    for (int r = 0; r < 2; r++) printf("  %-34s %7.1f ms\n", names[r], 1e3 * wall[r]);
+    printf("  %-34s %7s %9s %9s %9s %9s %9s %9s %7s\n", "", "whole", "integr.", "start-up", "set-up",
+           "sampling", "CSV rows", "overhead", "ratio");
+    for (int r = 2; r < 5; r++) {
+        const double overhead = wall[r] - integration, sampling = lib[r] - lib[2];
+        const double rows = wall[r] - wall[2] - sampling;
+        printf("  %-34s %7.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %6.2fx%s\n", names[r], 1e3 * wall[r],
+               1e3 * integration, 1e3 * startup, 1e3 * setup, 1e3 * sampling, 1e3 * rows, 1e3 * overhead,
+               overhead / integration, overhead < integration ? "" : " (target < 1 NOT met)");
     }
+    printf("  (ms; integration: the library's time at 2 rows; overhead = whole - integration, target < 1x)\n");
     unlink(csv);
     unlink(err);
     unlink(model);
@@ -488,20 +493,23 @@ static void cli_process_overhead(void)
 
 int main(int argc, char **argv)
 {
-    int quick = 0;
+    int quick = 0, cli_only = 0;
     const char *python = "/usr/bin/python3", *script = "bench/scipy_reference.py";
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--quick")) quick = 1;
+        else if (!strcmp(argv[i], "--cli")) cli_only = 1; /* sections 4 and 5 only */
         else if (!strcmp(argv[i], "--python") && i + 1 < argc) python = argv[++i];
         else if (!strcmp(argv[i], "--script") && i + 1 < argc) script = argv[++i];
     }
     openblas_set_num_threads(1);
     printf("rotbeam %s time-domain benchmark: Kane et al. spin-up to 6 rad/s in 15 s, 20 s, full model\n",
            rb_version());
-    cost_per_step(quick);
-    const int ns[3] = {8, 16, 64};
-    for (int i = 0; i < (quick ? 2 : 3); i++) work_precision(ns[i], python, script, quick);
-    studies(quick);
+    if (!cli_only) {
+        cost_per_step(quick);
+        const int ns[3] = {8, 16, 64};
+        for (int i = 0; i < (quick ? 2 : 3); i++) work_precision(ns[i], python, script, quick);
+        studies(quick);
+    }
 #ifdef ROTBEAM_CLI
     cli_overhead();
     cli_process_overhead();

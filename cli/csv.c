@@ -16,7 +16,10 @@
  * value relative; a candidate whose distance to x is not clear of the interval's edge by that
  * margin, or a digit that is not clear of a rounding tie, goes to the exact slow path (printf and
  * strtod), as do subnormal numbers (fewer bits: shorter decimals than 15 digits) and scales
- * beyond 10^54.
+ * beyond 10^54. The slow path starts at the digits the fast path could not decide (the shorter
+ * ones were proved not to read back): most of its cases are ties at 17 digits (2 % of the values
+ * of a simulation CSV), where one %.17g suffices; starting at 15 digits each time, the slow path
+ * took 90 % of the time of csv_double (callgrind, the n = 16 simulate CSV).
  */
 #include <float.h>
 #include <math.h>
@@ -95,14 +98,18 @@ static int next_16_up(char buf[CSV_DOUBLE_SIZE], double x)
     return strtod(buf, NULL) == x;
 }
 
-static void slow(char buf[CSV_DOUBLE_SIZE], double x)
+/* From p0 digits on (the fast path excluded fewer; 1 for a subnormal number): the first %.{p}g
+   that reads back. 17 digits always do (no strtod needed there). */
+static void slow(char buf[CSV_DOUBLE_SIZE], double x, int p0)
 {
     const int subnormal = fabs(x) < DBL_MIN;
     int mantissa_bits;
     const int power_of_two = frexp(fabs(x), &mantissa_bits) == 0.5;
 
-    for (int p = subnormal ? 1 : 15; p <= 17; p++) {
+    for (int p = p0; p <= 17; p++) {
         snprintf(buf, CSV_DOUBLE_SIZE, "%.*g", p, x);
+        if (p == 17)
+            return;
         const double back = strtod(buf, NULL);
         if (back == x)
             return;
@@ -137,12 +144,11 @@ static long double scale10(long double v, int k)
 typedef enum { FAILS = 0, READS_BACK = 1, UNSURE = -1 } trip;
 
 /* Does m 10^s read back as ax (> 0, normal; e2 its binary exponent of frexp)? */
-static trip reads_back(uint64_t m, int s, long double ax, int e2, int power_of_two)
+static trip reads_back(uint64_t m, int s, long double ax, long double half, int power_of_two)
 {
     if (s < -SCALE_MAX || s > SCALE_MAX)
         return UNSURE;
     const long double c = scale10((long double)m, s), diff = c - ax; /* diff exact (Sterbenz) */
-    long double half = ldexpl(1.0L, e2 - 54); /* half the spacing of the doubles at ax */
     if (power_of_two && diff < 0)
         half /= 2;
     const long double margin = 4 * U * ax, d = fabsl(diff);
@@ -156,13 +162,15 @@ static trip reads_back(uint64_t m, int s, long double ax, int e2, int power_of_t
 /* The integer nearest to y (>= 0), or UINT64_MAX when y is within tol of a tie. */
 static uint64_t nearest(long double y, long double tol)
 {
-    const long double f = floorl(y), frac = y - f;
+    const uint64_t f = (uint64_t)y; /* floor: 0 <= y < 2^64 */
+    const long double frac = y - (long double)f;
     if (fabsl(frac - 0.5L) <= tol)
         return UINT64_MAX;
-    return (uint64_t)f + (frac > 0.5L);
+    return f + (frac > 0.5L);
 }
 
-/* 0 when the shortest text of x (finite, non-zero, normal) is in buf; -1: take the slow path. */
+/* 0 when the shortest text of x (finite, non-zero, normal) is in buf; else the number of
+   digits from which the slow path must try (the fast path proved that fewer do not read back). */
 static int fast(char buf[CSV_DOUBLE_SIZE], double x)
 {
     static const uint64_t ten_p[18] = {1ULL, 10ULL, 100ULL, 1000ULL, 10000ULL, 100000ULL, 1000000ULL,
@@ -174,12 +182,13 @@ static int fast(char buf[CSV_DOUBLE_SIZE], double x)
     int e2, x10;
     const int power_of_two = frexp(fabs(x), &e2) == 0.5, negative = x < 0;
     long double y;
+    const long double half = ldexpl(1.0L, e2 - 54); /* half the spacing of the doubles at ax */
 
     /* x10: the decimal exponent of the first digit, y = |x| 10^(16 - x10) in [1e16, 1e17) */
     x10 = (int)floor((e2 - 1) * 0.30102999566398120);
     for (int tries = 0;; tries++) {
         if (tries == 3 || 16 - x10 < -SCALE_MAX || 16 - x10 > SCALE_MAX)
-            return -1;
+            return 15;
         y = scale10(ax, 16 - x10);
         if (y < 1e16L)
             x10--;
@@ -193,8 +202,8 @@ static int fast(char buf[CSV_DOUBLE_SIZE], double x)
         uint64_t m = nearest(yp, 4 * U * (long double)ten_p[p]);
         int xp = x10;
         const int below = (long double)m < yp; /* the decimal is below |x| */
-        if (m == UINT64_MAX)
-            return -1;
+        if (m == UINT64_MAX) /* near a rounding tie at p digits */
+            return p;
         if (m == ten_p[p]) { /* rounded up to the next power of ten */
             m = ten_p[p - 1];
             xp++;
@@ -203,23 +212,23 @@ static int fast(char buf[CSV_DOUBLE_SIZE], double x)
             format_g(buf, negative, m, p, xp); /* 17 digits always read back */
             return 0;
         }
-        trip t = reads_back(m, xp - p + 1, ax, e2, power_of_two);
+        trip t = reads_back(m, xp - p + 1, ax, half, power_of_two);
         if (t == FAILS && p == 16 && power_of_two && below) {
             /* below a power of two the interval is lopsided: the next decimal up may be in it */
             if (++m == ten_p[p]) {
                 m = ten_p[p - 1];
                 xp++;
             }
-            t = reads_back(m, xp - p + 1, ax, e2, power_of_two);
+            t = reads_back(m, xp - p + 1, ax, half, power_of_two);
         }
         if (t == UNSURE)
-            return -1;
+            return p;
         if (t == READS_BACK) {
             format_g(buf, negative, m, p, xp);
             return 0;
         }
     }
-    return -1;
+    return 15;
 }
 
 #else
@@ -227,21 +236,21 @@ static int fast(char buf[CSV_DOUBLE_SIZE], double x)
 {
     (void)buf;
     (void)x;
-    return -1;
+    return 15;
 }
 #endif
 
 const char *csv_double(char buf[CSV_DOUBLE_SIZE], double x)
 {
-    if (!isfinite(x)) {
-        snprintf(buf, CSV_DOUBLE_SIZE, "%s", isnan(x) ? "nan" : x > 0 ? "inf" : "-inf");
+    if (!isfinite(x) || x == 0) {
+        const char *t = isnan(x) ? "nan" : isinf(x) ? (x > 0 ? "inf" : "-inf") : signbit(x) ? "-0" : "0";
+        memcpy(buf, t, strlen(t) + 1);
         return buf;
     }
-    if (x == 0) {
-        snprintf(buf, CSV_DOUBLE_SIZE, "%s", signbit(x) ? "-0" : "0");
-        return buf;
-    }
-    if (fabs(x) < DBL_MIN || fast(buf, x) != 0)
-        slow(buf, x);
+    int p0;
+    if (fabs(x) < DBL_MIN)
+        slow(buf, x, 1);
+    else if ((p0 = fast(buf, x)) != 0)
+        slow(buf, x, p0);
     return buf;
 }
