@@ -134,13 +134,15 @@ static int eigvectors(int n, double *A, double complex *w, double complex *V)
 }
 
 /* the matrix whose eigenvectors the loop's are (F, or Z for a digital loop), n x n malloc'ed */
-static double *loop_matrix(const rb_params *p, const rb_sim_options *o, int *n, int *nq, double *T)
+static double *loop_matrix(const rb_params *p, const rb_analysis_options *o, int *n, int *nq, double *T)
 {
     const int sampled = o->control.sample_time > 0 && (o->control.ppf_enabled || o->control.mef_enabled);
     rb_linear *l = NULL;
     double *A = NULL;
     *T = sampled ? o->control.sample_time : 0.0;
-    if (rb_linear_create_ex(p, o, sampled, &l, NULL) != RB_OK) return NULL;
+    rb_sim_options so;
+    if (rb_analysis_sim_options(o, &so, NULL) != RB_OK || rb_linear_create_ex(p, &so, sampled, &l, NULL) != RB_OK)
+        return NULL;
     *nq = l->N;
     if (!sampled) {
         *n = 2 * l->N;
@@ -167,7 +169,7 @@ static double *loop_matrix(const rb_params *p, const rb_sim_options *o, int *n, 
 
 /* pt->vec: for each eigenvalue the q part of the eigenvector whose eigenvalue is nearest
    (nq = 0 when they cannot be computed: the tracking then goes by eigenvalue) */
-static void point_vectors(const rb_params *p, const rb_sim_options *o, point *pt)
+static void point_vectors(const rb_params *p, const rb_analysis_options *o, point *pt)
 {
     int n = 0, nq = 0;
     double T;
@@ -194,7 +196,7 @@ static rb_status point_at(rb_locus_setup_fn setup, void *user, double value, int
                           rb_error *err)
 {
     rb_params p;
-    rb_sim_options o;
+    rb_analysis_options o;
     pt->cnt = pt->nq = 0;
     pt->vec = NULL;
     rb_status st = setup(user, value, &p, &o, err);
@@ -356,7 +358,7 @@ static rb_status track(rb_locus *l, rb_locus_setup_fn setup, void *user, rb_erro
 static rb_status rightmost(rb_locus_setup_fn setup, void *user, double x, double complex *right, rb_error *err)
 {
     rb_params p;
-    rb_sim_options o;
+    rb_analysis_options o;
     rb_status st = setup(user, x, &p, &o, err);
     rb_stability *s = NULL;
     if (st == RB_OK) st = rb_stability_create(&p, &o, &s, err);
@@ -414,11 +416,11 @@ static rb_status crossing_mode(rb_locus *l, rb_locus_setup_fn setup, void *user,
     return RB_OK;
 }
 
-rb_status rb_locus_compute(rb_locus_setup_fn setup, void *user, const double *values, int n, int modes,
+rb_status rb_locus_create(rb_locus_setup_fn setup, void *user, const double *values, int n, int modes,
                            rb_locus **out, rb_error *err)
 {
     if (out) *out = NULL;
-    if (!setup || !values || !out) return rb_error_set(err, RB_ERR_INVALID, "rb_locus_compute: NULL argument");
+    if (!setup || !values || !out) return rb_error_set(err, RB_ERR_INVALID, "rb_locus_create: NULL argument");
     if (n < 2) return rb_error_set(err, RB_ERR_RANGE, "a locus needs at least 2 values, %d given", n);
     if (modes < 1 || modes > MAXK) return rb_error_set(err, RB_ERR_RANGE, "modes = %d: accepted 1 .. 64", modes);
     for (int j = 0; j < n; j++)

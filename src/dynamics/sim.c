@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "fe/roundoff.h"
 #include "model/scales.h"
+#include "dynamics/analysis_options.h"
 #include "dynamics/dynamics.h"
 #include "dynamics/integrator.h"
 
@@ -82,21 +83,8 @@ rb_status rb_sim_options_check(const rb_sim_options *o, rb_error *err)
         return rb_error_set(err, RB_ERR_RANGE, "output.step = %g: accepted 0 < step <= duration (s)", o->step);
     if (o->duration / o->step > 1e8)
         return rb_error_set(err, RB_ERR_RANGE, "output.step = %g: more than 1e8 output rows", o->step);
-    const rb_control_options *c = &o->control;
-    if (!(c->ppf_gain >= 0) || !isfinite(c->ppf_gain))
-        return rb_error_set(err, RB_ERR_RANGE, "ppf.gain = %g: accepted finite >= 0", c->ppf_gain);
-    if (!(c->ppf_damping >= 0) || !isfinite(c->ppf_damping))
-        return rb_error_set(err, RB_ERR_RANGE, "ppf.damping = %g: accepted finite >= 0", c->ppf_damping);
-    if (!(c->ppf_frequency > 0) || !isfinite(c->ppf_frequency))
-        return rb_error_set(err, RB_ERR_RANGE, "ppf.frequency = %g: accepted > 0 (rad/s)", c->ppf_frequency);
-    if (!isfinite(c->mef_g1) || !isfinite(c->mef_g2) || !isfinite(c->mef_g3))
-        return rb_error_set(err, RB_ERR_RANGE, "mef gains must be finite");
-    if (!(c->sample_time >= 0) || !isfinite(c->sample_time))
-        return rb_error_set(err, RB_ERR_RANGE, "control.sample_time = %g: accepted >= 0 (s)", c->sample_time);
-    if (!(c->delay >= 0) || !isfinite(c->delay))
-        return rb_error_set(err, RB_ERR_RANGE, "control.delay = %g: accepted >= 0 (s)", c->delay);
-    if (c->delay > 0 && c->sample_time == 0)
-        return rb_error_set(err, RB_ERR_INVALID, "control.delay needs a digital controller (control.sample_time > 0)");
+    rb_status st = rb_control_options_check(&o->control, err);
+    if (st != RB_OK) return st;
     if (o->torque_t) {
         if (o->torque_n < 2 || !o->torque_v)
             return rb_error_set(err, RB_ERR_INVALID, "torque table: at least 2 rows needed");
