@@ -819,7 +819,8 @@ static void measure_rotbeam(int n, rb_solver_method m, int quick, int reps, cons
 }
 
 /* ARKODE's cfg on the grid, each point the fastest of reps (runs over 0.3 s CPU once); tighter
-   tolerances are left out after two failures in a row or a run over 2 s CPU (> 30x Radau's) */
+   tolerances are left out after two failures in a row following a success, or after a run over
+   2 s CPU (> 30x Radau's) */
 static void measure_ark(problem *pb, const ark_cfg *cfg, int quick, int reps, const series *ref, curve *c, int print)
 {
     series sr;
@@ -835,7 +836,7 @@ static void measure_ark(problem *pb, const ark_cfg *cfg, int quick, int reps, co
             if (!fail && p->wall < best.wall) best = *p;
         }
         failures = fail ? failures + 1 : 0;
-        if (failures >= 2) {
+        if (failures >= 2 && c->n > 0) {
             if (print) printf("    (%s: tighter tolerances left out after two failures)\n", c->name);
             break;
         }
