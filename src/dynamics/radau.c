@@ -23,8 +23,9 @@
  *     err = (J0 + gamma/h M0)^-1 M0 (y'_n + (1/h) sum_j e_j Z_j),
  * on the first step and after a rejection refined once with the residual at y_n + err.
  * Step control: h_new = h / max(1/8, min(5, err^(1/4) / fac)) with the Newton-dependent safety
- * factor fac, and the predictive (Gustafsson) controller after accepted steps. The Jacobian and
- * the factorizations are kept while Newton converges fast and the step ratio stays in [1, 1.2].
+ * factor fac, and the predictive (Gustafsson) controller after accepted steps. The Jacobian is
+ * kept while Newton converges fast, h and the factorizations while the proposed step ratio stays
+ * in [HOLD_LO, HOLD_HI], both across restarts (rb_radau_reinit).
  * The error test covers the coordinates q and the velocities through a low-pass filter:
  * e_w -> c^2 (A + c B + c^2 M)^-1 M e_w with the fixed shift c = OMEGA_CUT / T_beam,
  * T_beam = sqrt(rho A L^4 / EI) (velocities scaled with atol / T_beam): a mode of frequency
@@ -59,6 +60,11 @@ enum { NIT_MAX = 7 };
 #define SAFE 0.9
 #define FAC_GROW 8.0   /* h grows by at most this factor per step */
 #define FAC_SHRINK 5.0 /* and shrinks by at most this one */
+/* h and the factorizations are kept while the proposed ratio h_new/h stays in [HOLD_LO, HOLD_HI]
+   (RADAU5: [1, 1.2]; measured on Kane, plucked, PPF, MEF, torque and digital runs, this range
+   needs 3-10x fewer factorizations for the same accuracy at about the same number of steps) */
+#define HOLD_LO 0.8
+#define HOLD_HI 1.5
 /* cut-off of the velocity filter in the error test, in units of 1 / T_beam: the second
    clamped-free bending frequency of the uniform non-rotating beam, (beta_2 L)^2 = 4.6941^2 */
 #define OMEGA_CUT 22.03
@@ -82,7 +88,8 @@ struct rb_radau {
     double cut;      /* OMEGA_CUT / T_beam */
     rb_zbordered *Sz;
     double hfact; /* h of the current factorization (0: none) */
-    int jac_fresh, first, last_rejected, have_prev;
+    int jac_fresh, first, last_rejected, have_prev, have_jump;
+    double *jump; /* accelerations after a restart minus the collocation polynomial's (N) */
     double theta, faccon, hacc, erracc, hnew_newton;
     long steps, rejected, newton, newton_fails, fevals, jevals, lus, mark, max_steps;
     double fixed; /* > 0: fixed steps of this size, no error control (order tests) */
@@ -239,8 +246,10 @@ static void sync_q(rb_radau *r)
 static void starting_values(rb_radau *r)
 {
     const int n2 = r->n2;
-    if (!r->have_prev) {
-        memset(r->Z, 0, 3 * (size_t)n2 * sizeof *r->Z);
+    if (!r->have_prev) { /* first step or restart: the tangent Z_i = c_i h y'_n (Zq from sync_q) */
+        const int N = r->N;
+        for (int i = 0; i < 3; i++)
+            for (int k = 0; k < N; k++) r->Z[(size_t)i * n2 + N + k] = r->tb.c[i] * r->h * r->yp[N + k];
         sync_q(r);
         return;
     }
@@ -248,6 +257,9 @@ static void starting_values(rb_radau *r)
         dense(r, r->t + r->tb.c[i] * r->h, r->Z + (size_t)i * n2, NULL);
         for (int k = 0; k < n2; k++) r->Z[(size_t)i * n2 + k] -= r->y[k];
     }
+    if (r->have_jump) /* after a restart: the jump of the accelerations, along the tangent */
+        for (int i = 0; i < 3; i++)
+            for (int k = 0; k < r->N; k++) r->Z[(size_t)i * n2 + r->N + k] += r->tb.c[i] * r->h * r->jump[k];
     sync_q(r);
 }
 
@@ -411,6 +423,7 @@ static void accept(rb_radau *r, double err, int nit, int lands, double tstop)
     memcpy(r->yold, r->y, (size_t)n2 * sizeof *r->y);
     memcpy(r->Zc, r->Z, 3 * (size_t)n2 * sizeof *r->Z);
     r->have_prev = 1;
+    r->have_jump = 0;
     for (int i = 0; i < n2; i++) {
         r->y[i] = r->ynew[i];
         r->yp[i] = (W3[0] * r->Z[i] + W3[1] * r->Z[n2 + i] + W3[2] * r->Z[2 * (size_t)n2 + i]) / r->h;
@@ -432,10 +445,9 @@ static void accept(rb_radau *r, double err, int nit, int lands, double tstop)
     r->last_rejected = 0;
     r->jac_fresh = 0;
     const double ratio = hnew / r->h;
-    if (r->theta <= THETA_REUSE && ratio >= 1.0 && ratio <= 1.2 && !lands) return; /* keep h and LU */
-    r->h = hnew;
-    r->hfact = 0.0;
-    if (r->theta > THETA_REUSE || lands) jacobian(r);
+    if (r->theta <= THETA_REUSE && ratio >= HOLD_LO && ratio <= HOLD_HI && !lands) return; /* keep h and LU */
+    r->h = hnew; /* refactored when the next step's h differs from the factorization's */
+    if (r->theta > THETA_REUSE) jacobian(r);
 }
 
 /* One accepted step, never past tstop; 0, or -1 (reason in msg) */
@@ -455,7 +467,7 @@ static int step(rb_radau *r, double tstop, char *msg, size_t msz)
             r->h = tstop - r->t;
             lands = 1;
         }
-        if (r->hfact != r->h && factor(r)) {
+        if (!(fabs(r->h - r->hfact) <= 1e-12 * r->h) && factor(r)) { /* (landing: h = tstop - t) */
             r->h *= 0.5;
             r->hfact = 0.0;
             continue;
@@ -494,7 +506,7 @@ void rb_radau_destroy(rb_radau *r)
 {
     if (!r) return;
     double *v[] = {r->atol, r->y,  r->yp,  r->yold, r->Z,    r->Zc,    r->G,  r->dZ, r->ynew,
-                   r->v1,   r->v2, r->v3,  r->scal, r->yout, r->ypout, r->bq, r->bw, r->bt};
+                   r->v1,   r->v2, r->v3,  r->scal, r->yout, r->ypout, r->bq, r->bw, r->bt, r->jump};
     for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) free(v[i]);
     free(r->zw);
     rb_bordered_destroy(r->A);
@@ -518,7 +530,7 @@ static int allocate(rb_radau *r)
     double **three[] = {&r->Z, &r->Zc, &r->G, &r->dZ};
     for (size_t i = 0; i < sizeof three / sizeof three[0]; i++)
         if (!(*three[i] = calloc(3 * n2, sizeof(double)))) return -1;
-    double **band[] = {&r->bq, &r->bw, &r->bt};
+    double **band[] = {&r->bq, &r->bw, &r->bt, &r->jump};
     for (size_t i = 0; i < sizeof band / sizeof band[0]; i++)
         if (!(*band[i] = malloc(N * sizeof(double)))) return -1;
     r->zw = malloc(N * sizeof *r->zw);
@@ -621,10 +633,15 @@ rb_status rb_radau_reinit(rb_radau *r, double t, const double *a, const rb_dyn_h
     r->held = u ? *u : (rb_dyn_held){0.0, 0.0};
     if (a != r->yp + N) memcpy(r->yp + N, a, (size_t)N * sizeof *a);
     memcpy(r->yp, r->y + N, (size_t)N * sizeof *r->yp);
-    r->have_prev = 0;
+    if (r->have_prev) { /* the next starting values: the last polynomial plus the jump of y' */
+        dense(r, r->t, r->v1, r->v2);
+        for (int k = 0; k < N; k++) r->jump[k] = r->yp[N + k] - r->v2[N + k];
+        r->have_jump = 1;
+    }
     r->first = 1;
-    r->faccon = 1.0;
-    jacobian(r);
+    /* the Jacobian, the factorizations and Newton's contraction estimate faccon are kept: a
+       restart changes the held inputs and the accelerations, which the partials do not depend
+       on or only weakly (a slow Newton refreshes them as anywhere else) */
     return RB_OK;
 }
 
