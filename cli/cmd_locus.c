@@ -37,9 +37,10 @@ static const char usage[] =
     "                     strictly increasing order\n"
     "  --modes K          branches tracked (default 4, at most 64)\n"
     "  -o, --output FILE  the table: FILE.csv, FILE.mat or - (stdout; the default is no\n"
-    "                     table); columns value,branch,re,im,frequency_rad_s,\n"
-    "                     damping_ratio,unstable,mac (the branch's MAC with the value\n"
-    "                     before; nan where matched by eigenvalue)\n"
+    "                     table); columns value (the key's value, in its unit),\n"
+    "                     branch,re_per_s,im_per_s,frequency_rad_s,damping_ratio,\n"
+    "                     unstable,mac (the branch's MAC with the value before; nan\n"
+    "                     where matched by eigenvalue)\n"
     "  --plot FILE        the root locus (.png or .svg)\n"
     "  --set SECTION.KEY=VALUE\n"
     "                     override one model key after the file; repeatable\n"
@@ -146,7 +147,7 @@ static int write_table(const locus_args *a, const rb_locus *l, atomic_file *file
         col[7][r] = rb_locus_mac(l, (int)(r / K), (int)(r % K));
     }
     const table_column cols[8] = {{"value", .num = col[0]}, {"branch", .num = col[1]},
-                                  {"re", .num = col[2]},    {"im", .num = col[3]},
+                                  {"re_per_s", .num = col[2]}, {"im_per_s", .num = col[3]},
                                   {"frequency_rad_s", .num = col[4]}, {"damping_ratio", .num = col[5]},
                                   {"unstable", .num = col[6]}, {"mac", .num = col[7]}};
     char why[512];

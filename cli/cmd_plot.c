@@ -37,9 +37,13 @@ static const char usage[] =
     "line; nothing is written then. Exit status: 0 done; 1 failed (an input file, the\n"
     "figure); 2 bad command line.\n"
     "\n"
+    "Column names carry their unit (t_s, tip_deflection_m, docs/columns.md). The\n"
+    "names of earlier versions (simulate's t, tip_deflection, hub_speed, ...;\n"
+    "stability's re, im) are still accepted for a while, in old and new files.\n"
+    "\n"
     "Example:\n"
     "  rotbeam simulate a.ini -o a.csv; rotbeam simulate b.ini -o b.csv\n"
-    "  rotbeam plot a.csv b.csv --x t --y tip_deflection -o tip.png\n";
+    "  rotbeam plot a.csv b.csv --x t_s --y tip_deflection_m -o tip.png\n";
 
 static int run(int argc, char **argv);
 

@@ -76,28 +76,31 @@ static const char usage[] =
     "  beam.*, hub.*, mesh.elements\n"
     "                     the system itself, as for 'rotbeam modes'\n"
     "\n"
-    "CSV columns (a header line, then one row per output time; SI units):\n"
-    "  t                  time [s]\n"
-    "  tip_deflection     transverse tip deflection v(L) [m], positive in the\n"
+    "CSV columns (a header line, then one row per output time; each name ends in\n"
+    "its SI unit, docs/columns.md):\n"
+    "  t_s                time [s]\n"
+    "  tip_deflection_m   transverse tip deflection v(L) [m], positive in the\n"
     "                     direction of positive rotation\n"
-    "  tip_axial          axial tip displacement u(L) [m]; 0 for the simplified and\n"
+    "  tip_axial_m        axial tip displacement u(L) [m]; 0 for the simplified and\n"
     "                     linear models\n"
-    "  hub_angle          [rad]\n"
-    "  hub_speed          [rad/s]\n"
-    "  hub_acceleration   [rad/s^2]\n"
-    "  hub_torque         [N m] applied (torque profile) or needed (prescribed\n"
+    "  hub_angle_rad      [rad]\n"
+    "  hub_speed_rad_s    [rad/s]\n"
+    "  hub_acceleration_rad_s2  [rad/s^2]\n"
+    "  hub_torque_n_m     [N m] applied (torque profile) or needed (prescribed\n"
     "                     motion)\n"
-    "  root_shear         shear force at the root [N], from the root reactions\n"
-    "  root_moment        bending moment at the root [N m]; root_shear R -\n"
+    "  root_shear_n       shear force at the root [N], from the root reactions\n"
+    "  root_moment_n_m    bending moment at the root [N m]; root_shear R -\n"
     "                     root_moment is the hub's torque on the beam to linear\n"
     "                     order only (nonlinear runs miss v^T(M-K2)v alpha'' +\n"
     "                     2 v'^T(M-K2)v alpha': 0.27 % at 0.02 s after a 5 cm\n"
     "                     pluck); exact: hub_torque - I_h hub_acceleration\n"
-    "  energy             Hamiltonian of the system [J]\n"
-    "  angular_momentum   about the hub axis [kg m^2/s]\n"
-    "  ppf_moment         PPF piezo moment G eta [N m]\n"
-    "  filter_state       PPF filter output eta [rad]\n"
-    "  mef_torque         MEF part of hub_torque [N m]\n"
+    "  energy_j           Hamiltonian of the system [J]\n"
+    "  angular_momentum_kg_m2_s  about the hub axis [kg m^2/s]\n"
+    "  ppf_moment_n_m     PPF piezo moment G eta [N m]\n"
+    "  filter_state_rad   PPF filter output eta [rad]\n"
+    "  mef_torque_n_m     MEF part of hub_torque [N m]\n"
+    "(earlier versions wrote the names without the unit: t, tip_deflection, ...;\n"
+    "'rotbeam plot --x/--y' still takes those)\n"
     "\n"
     "With PPF or MEF on (and up to 160 elements), a warning on stderr says when the\n"
     "linearised closed loop is unstable ('rotbeam stability'); the run goes ahead.\n"
@@ -130,8 +133,9 @@ const cli_command cli_cmd_simulate = {
     "simulate", run, "time response to a hub motion (spin-up, torque, pluck), CSV and plot", usage};
 
 #define CSV_HEADER                                                                                 \
-    "t,tip_deflection,tip_axial,hub_angle,hub_speed,hub_acceleration,hub_torque,root_shear,"      \
-    "root_moment,energy,angular_momentum,ppf_moment,filter_state,mef_torque\n"
+    "t_s,tip_deflection_m,tip_axial_m,hub_angle_rad,hub_speed_rad_s,hub_acceleration_rad_s2,"     \
+    "hub_torque_n_m,root_shear_n,root_moment_n_m,energy_j,angular_momentum_kg_m2_s,"             \
+    "ppf_moment_n_m,filter_state_rad,mef_torque_n_m\n"
 
 typedef struct sim_args {
     cmdline cmd; /* the model file and the --set list */

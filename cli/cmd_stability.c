@@ -73,9 +73,9 @@ static const char usage[] =
     "\n"
     "CSV columns (a header line, then one row per eigenvalue with Im >= 0):\n"
     "  index              as in the table, from 1, by increasing |lambda|\n"
-    "  re, im             the eigenvalue [1/s]\n"
+    "  re_per_s, im_per_s the eigenvalue [1/s]\n"
     "  frequency_rad_s    |lambda| [rad/s]; frequency_hz = |lambda| / (2 pi)\n"
-    "  damping_ratio      -re / |lambda|\n"
+    "  damping_ratio      -re_per_s / |lambda|\n"
     "  rigid              1 for the rigid hub rotation (|lambda| ~ 0), else 0\n"
     "\n"
     "Exit status: 0 stable or marginal; 1 failed (model, eigenvalues, output file);\n"
@@ -92,7 +92,7 @@ static int run(int argc, char **argv);
 const cli_command cli_cmd_stability = {
     "stability", run, "closed-loop eigenvalues about the steady spin, stability verdict", usage};
 
-#define CSV_HEADER "index,re,im,frequency_rad_s,frequency_hz,damping_ratio,rigid\n"
+#define CSV_HEADER "index,re_per_s,im_per_s,frequency_rad_s,frequency_hz,damping_ratio,rigid\n"
 
 typedef struct stability_args {
     cmdline cmd; /* the model file and the --set list */

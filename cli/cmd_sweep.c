@@ -131,9 +131,11 @@ static const char usage[] =
     "  -h, --help         show this help\n"
     "\n"
     "CSV columns: case (from 1, in grid or sample order), the varied keys (the drawn\n"
-    "values with --sample), the metrics in the\n"
-    "order given, and error (empty, or the case's one-line error message; the\n"
-    "metrics it could not compute are then empty). The rows do not depend on\n"
+    "values with --sample; in the key's unit), the metrics in the order given, each\n"
+    "named with its unit (omega1_rad_s, tip_max_m, tip_max_late_m, tip_max_window_m,\n"
+    "peak_torque_n_m, settling_time_s; verdict and the damping ratios have none;\n"
+    "--metrics takes either name), and error (empty, or the case's one-line error\n"
+    "message; the metrics it could not compute are then empty). The rows do not depend on\n"
     "--threads or on the number of MPI ranks.\n"
     "\n"
     "MPI: 'mpirun -np P rotbeam sweep ...' (the same binary and arguments) spreads\n"
@@ -198,6 +200,19 @@ typedef enum metric_kind {
     METRIC_SETTLING_TIME,
     METRIC_TIP_MAX_WINDOW
 } metric_kind;
+
+/* The unit suffix of a metric's column (docs/columns.md): the column is the metric's name and
+   its unit, omega1_rad_s, tip_max_m, ...; --metrics takes both spellings. */
+static const char *metric_unit(metric_kind k)
+{
+    switch (k) {
+    case METRIC_OMEGA: return "_rad_s";
+    case METRIC_TIP_MAX: case METRIC_TIP_MAX_LATE: case METRIC_TIP_MAX_WINDOW: return "_m";
+    case METRIC_PEAK_TORQUE: return "_n_m";
+    case METRIC_SETTLING_TIME: return "_s";
+    default: return "";
+    }
+}
 
 typedef struct metric {
     metric_kind kind;
@@ -361,6 +376,26 @@ static const char *key_type(const char *key)
     return NULL;
 }
 
+/* "tip_max_m" -> "tip_max", "omega3_rad_s" -> "omega3": the column name of a metric names it too. */
+static void strip_metric_unit(char *item)
+{
+    static const char *const units[] = {"_rad_s", "_n_m", "_m", "_s"};
+    static const char *const with[][5] = {{"omega"}, {"peak_torque"}, {"tip_max", "tip_max_late", "tip_max_window"},
+                                          {"settling_time"}};
+    const size_t n = strlen(item);
+    for (int u = 0; u < 4; u++) {
+        const size_t m = strlen(units[u]);
+        if (n <= m || strcmp(item + n - m, units[u]) != 0) continue;
+        for (int j = 0; j < 5 && with[u][j]; j++) {
+            const size_t b = strlen(with[u][j]);
+            if (u == 0 ? strncmp(item, "omega", 5) == 0 : b == n - m && strncmp(item, with[u][j], b) == 0) {
+                item[n - m] = '\0';
+                return;
+            }
+        }
+    }
+}
+
 static int parse_metrics(sweep_args *a)
 {
     const char *p = a->metrics_text;
@@ -379,6 +414,7 @@ static int parse_metrics(sweep_args *a)
 
         if (!item)
             return cli_fail("out of memory");
+        strip_metric_unit(item);
         if (strcmp(item, "verdict") == 0) {
             m->kind = METRIC_VERDICT;
             a->need_stability = 1;
@@ -923,7 +959,7 @@ static void write_header(FILE *out, const sweep_args *a)
         put_field(out, a->vary[k].key);
     }
     for (int j = 0; j < a->nmetrics; j++)
-        fprintf(out, ",%s", a->metrics[j].name);
+        fprintf(out, ",%s%s", a->metrics[j].name, metric_unit(a->metrics[j].kind));
     fputs(",error\n", out);
 }
 

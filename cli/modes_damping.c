@@ -54,7 +54,7 @@ static int write_table(const rb_locus *l, atomic_file *file)
     }
     const table_column cols[5] = {{"speed_rad_s", .num = c[0]}, {"branch", .num = c[1]},
                                   {"frequency_rad_s", .num = c[2]}, {"damping_ratio", .num = c[3]},
-                                  {"re", .num = c[4]}};
+                                  {"re_per_s", .num = c[4]}};
     if (!ok) rc = cli_fail("out of memory");
     else if (file ? table_write(file, cols, 5, rows, why, sizeof why) != 0 : table_write_csv(stdout, cols, 5, rows) != 0)
         rc = file ? cli_fail("%s", why) : cli_fail("cannot write to standard output");

@@ -162,9 +162,9 @@ static void case_note(const paper_study *s, int is, const rb_paper_case *c, char
 }
 
 #define SUMMARY_HEADER                                                                                 \
-    "speed_rad_s,figure,case,control,hub,ppf_gain,ppf_damping,ppf_frequency_rad_s,mef_g1,mef_g2,"     \
-    "mef_g3,verdict,least_damping_ratio,least_damped_frequency_rad_s,damping_ratio_lowest_modes,"    \
-    "effective_hub_inertia_kg_m2,max_abs_tip_30_40s_mm,tip_mean_30_40s_mm,"                         \
+    "speed_rad_s,figure,case,control,hub,ppf_gain,ppf_damping,ppf_frequency_rad_s,mef_g1_n_m_per_rad,"  \
+    "mef_g2_n_m_s_per_rad,mef_g3,verdict,least_damping_ratio,least_damped_frequency_rad_s,"            \
+    "damping_ratio_lowest_modes,effective_hub_inertia_kg_m2,max_abs_tip_30_40s_mm,tip_mean_30_40s_mm," \
     "tip_oscillation_30_40s_mm,stopped_at_s,run,note\n"
 
 static void summary_row(FILE *f, const paper_study *s, int is, const rb_paper_case *c)
@@ -365,7 +365,7 @@ int paper_write_speed(FILE *f, void *ctx)
     long n[RB_PAPER_KINDS], rows = 0;
     char buf[CSV_DOUBLE_SIZE];
 
-    fputs("t", f);
+    fputs("t_s", f);
     for (int k = 0; k < RB_PAPER_KINDS; k++) {
         tip[k] = PAPER_CASE(s, x->ispeed, k)->used ? rb_paper_tip(s->lib, x->ispeed, k, &n[k]) : NULL;
         if (tip[k]) {

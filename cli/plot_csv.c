@@ -121,13 +121,36 @@ static int header(reader *r, char *err, size_t errsz)
     return 0;
 }
 
+/* Columns renamed when every name got its unit (docs/columns.md): either name finds the column,
+   in old files and new ones, for a while (a note in `rotbeam plot --help`). */
+static const char *const renamed[][2] = {
+    {"t", "t_s"}, {"tip_deflection", "tip_deflection_m"}, {"tip_axial", "tip_axial_m"},
+    {"hub_angle", "hub_angle_rad"}, {"hub_speed", "hub_speed_rad_s"}, {"hub_acceleration", "hub_acceleration_rad_s2"},
+    {"hub_torque", "hub_torque_n_m"}, {"root_shear", "root_shear_n"}, {"root_moment", "root_moment_n_m"},
+    {"energy", "energy_j"}, {"angular_momentum", "angular_momentum_kg_m2_s"}, {"ppf_moment", "ppf_moment_n_m"},
+    {"filter_state", "filter_state_rad"}, {"mef_torque", "mef_torque_n_m"}, {"re", "re_per_s"}, {"im", "im_per_s"}};
+
+static const char *other_name(const char *name)
+{
+    for (size_t k = 0; k < sizeof renamed / sizeof renamed[0]; k++)
+        for (int side = 0; side < 2; side++)
+            if (strcmp(name, renamed[k][side]) == 0) return renamed[k][1 - side];
+    return NULL;
+}
+
+static int column_of(const reader *r, const char *name)
+{
+    for (int j = 0; j < r->nfield; j++)
+        if (strcmp(r->field[j], name) == 0) return j;
+    return -1;
+}
+
 /* The columns of the header that are asked for (names[c] NULL: the first). */
 static int find_columns(reader *r, const char *const *names, int n, int *index, char *err, size_t errsz)
 {
     for (int c = 0; c < n; c++) {
-        index[c] = names[c] ? -1 : 0;
-        for (int j = 0; j < r->nfield && index[c] < 0; j++)
-            if (strcmp(r->field[j], names[c]) == 0) index[c] = j;
+        index[c] = names[c] ? column_of(r, names[c]) : 0;
+        if (index[c] < 0 && other_name(names[c])) index[c] = column_of(r, other_name(names[c]));
         if (index[c] < 0) return missing_column(r, names[c], err, errsz), -1;
     }
     return 0;

@@ -20,7 +20,7 @@ set -u
 . "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 harness_start required "$@"
 run_timeout=300 # s, each run of the tool
-EV_HEADER=index,re,im,frequency_rad_s,frequency_hz,damping_ratio,rigid
+EV_HEADER=index,re_per_s,im_per_s,frequency_rad_s,frequency_hz,damping_ratio,rigid
 # The Table 1 system, simplified model, at 0.3 rad/s with the paper's case-2 gains but g3.
 CASE2=(--set model.type=simplified --set motion.speed=0.3 --set ppf.enabled=true
     --set mef.enabled=true --set mef.g1=90 --set mef.g2=30)

@@ -36,7 +36,7 @@ expect_absent "unknown key: no csv" "$tmp/l.csv"
 run locus "${CASE2[@]}" --vary mef.g3=0:5:30 --modes 3 -o "$tmp/l.csv" --plot "$tmp/l.png"
 expect_rc "g3 locus" 0
 expect_eq "rows" "$(rows_in "$tmp/l.csv")" $((7 * 3))
-expect_eq "header" "$(head -n 1 "$tmp/l.csv")" "value,branch,re,im,frequency_rad_s,damping_ratio,unstable,mac"
+expect_eq "header" "$(head -n 1 "$tmp/l.csv")" "value,branch,re_per_s,im_per_s,frequency_rad_s,damping_ratio,unstable,mac"
 expect_awk "mac: nan at the first value, in [0, 1] after" "$tmp/l.csv" \
     'NR > 1 && $1 == 0 && $8 != "nan" { bad = 1 } NR > 1 && $1 > 0 && $8 != "nan" && ($8 < 0 || $8 > 1) { bad = 1 }'
 expect_out "crossing printed with its branch" "crosses"
@@ -52,7 +52,7 @@ usage_error "damping: speeds not increasing" "--damping needs strictly increasin
 usage_error "damping: with --hub" "not with --hub, --plane or --model" modes --damping --hub free --speeds 0,1
 run modes --damping "${CASE2[@]}" --set mef.g3=10 --speeds 0,1.5,3 --count 3 -o "$tmp/d.csv" --plot "$tmp/d.png"
 expect_rc "damping" 0
-expect_eq "damping: header" "$(head -n 1 "$tmp/d.csv")" "speed_rad_s,branch,frequency_rad_s,damping_ratio,re"
+expect_eq "damping: header" "$(head -n 1 "$tmp/d.csv")" "speed_rad_s,branch,frequency_rad_s,damping_ratio,re_per_s"
 expect_eq "damping: rows" "$(rows_in "$tmp/d.csv")" 9
 expect_eq "damping: plot is a PNG" "$(magic_of "$tmp/d.png")" "$PNG_MAGIC"
 run stability "${CASE2[@]}" --set mef.g3=10 --set motion.speed=3 --all -o "$tmp/eig.csv"

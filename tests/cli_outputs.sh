@@ -19,7 +19,7 @@ if [ -c /dev/null ] && [ -w /dev/null ]; then
 fi
 run simulate "${SHORT[@]}" -o -
 expect_rc "-o -" 0
-expect_eq "-o -: CSV header on stdout" "$(head -n 1 "$tmp/stdout" | cut -d, -f1-2)" "t,tip_deflection"
+expect_eq "-o -: CSV header on stdout" "$(head -n 1 "$tmp/stdout" | cut -d, -f1-2)" "t_s,tip_deflection_m"
 
 mkfifo "$tmp/fifo"
 timeout 60 cat "$tmp/fifo" >"$tmp/from_fifo" &
@@ -97,7 +97,7 @@ expect_eq "reduce -o DIR holding the model: model intact" "$(cat "$tmp/red/A.csv
 # stability -o -: the CSV on stdout
 run stability -o -
 expect_rc "stability -o -" 0
-expect_eq "stability -o -: CSV header" "$(head -n 1 "$tmp/stdout")" "index,re,im,frequency_rad_s,frequency_hz,damping_ratio,rigid"
+expect_eq "stability -o -: CSV header" "$(head -n 1 "$tmp/stdout")" "index,re_per_s,im_per_s,frequency_rad_s,frequency_hz,damping_ratio,rigid"
 
 # ---- 13: every output path checked before the work -------------------------------------------
 mkdir "$tmp/adir"

@@ -134,8 +134,8 @@ expect_eq "0.3 rad/s case 2 diverged: empty oscillation cell" "$(summary_field 0
 for s in $SPEEDS; do
     h=$(head -n 1 "$dir/speed_$s.csv")
     case $s in
-    4.5) expect_eq "speed_$s.csv header" "$h" "t,tip_case1_mm,tip_case2_mm,tip_casetuned_mm" ;;
-    *) expect_eq "speed_$s.csv header" "$h" "t,tip_case1_mm,tip_case2_mm,tip_case2b_mm,tip_casetuned_mm" ;;
+    4.5) expect_eq "speed_$s.csv header" "$h" "t_s,tip_case1_mm,tip_case2_mm,tip_casetuned_mm" ;;
+    *) expect_eq "speed_$s.csv header" "$h" "t_s,tip_case1_mm,tip_case2_mm,tip_case2b_mm,tip_casetuned_mm" ;;
     esac
     expect_eq "speed_$s.csv rows" "$(tail -n +2 "$dir/speed_$s.csv" | grep -c .)" 4001
     expect_eq "speed_$s.csv first row" "$(sed -n 2p "$dir/speed_$s.csv" | cut -d, -f1-3)" "0,10,10"

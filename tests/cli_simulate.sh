@@ -12,8 +12,8 @@ set -u
 . "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 harness_start required "$@"
 run_timeout=120 # s, each run of the tool
-HEADER=t,tip_deflection,tip_axial,hub_angle,hub_speed,hub_acceleration,hub_torque,root_shear
-HEADER=$HEADER,root_moment,energy,angular_momentum,ppf_moment,filter_state,mef_torque
+HEADER=t_s,tip_deflection_m,tip_axial_m,hub_angle_rad,hub_speed_rad_s,hub_acceleration_rad_s2,hub_torque_n_m,root_shear_n
+HEADER=$HEADER,root_moment_n_m,energy_j,angular_momentum_kg_m2_s,ppf_moment_n_m,filter_state_rad,mef_torque_n_m
 # A short, cheap run: 0, 0.1, ..., 0.5 s on 4 elements (6 rows).
 SHORT=(--set output.duration=0.5 --set output.step=0.1 --set mesh.elements=4)
 

@@ -25,7 +25,7 @@ close() {
 GRID=(--set model.type=simplified --vary beam.length=1,1.1 --vary motion.speed=0.3,1,4.5)
 run sweep "${GRID[@]}" --metrics omega1 -o "$tmp/grid.csv"
 expect_rc "2x3 grid" 0
-expect_eq "2x3 grid header" "$(head -n 1 "$tmp/grid.csv")" "case,beam.length,motion.speed,omega1,error"
+expect_eq "2x3 grid header" "$(head -n 1 "$tmp/grid.csv")" "case,beam.length,motion.speed,omega1_rad_s,error"
 expect_eq "2x3 grid rows" "$(tail -n +2 "$tmp/grid.csv" | wc -l | tr -d ' ')" 6
 expect_eq "2x3 grid order" "$(tail -n +2 "$tmp/grid.csv" | cut -d, -f1-3 | tr '\n' ' ')" \
     "1,1,0.3 2,1,1 3,1,4.5 4,1.1,0.3 5,1.1,1 6,1.1,4.5 "
@@ -119,7 +119,7 @@ SAMPLE=(--set model.type=simplified --vary 'beam.length=uniform(1,2)' --vary 'mo
         --metrics omega1)
 run sweep --sample 20 --seed 42 "${SAMPLE[@]}" -o "$tmp/s42a.csv"
 expect_rc "--sample seed 42" 0
-expect_eq "--sample header" "$(head -n 1 "$tmp/s42a.csv")" "case,beam.length,motion.speed,omega1,error"
+expect_eq "--sample header" "$(head -n 1 "$tmp/s42a.csv")" "case,beam.length,motion.speed,omega1_rad_s,error"
 expect_eq "--sample rows" "$(tail -n +2 "$tmp/s42a.csv" | wc -l | tr -d ' ')" 20
 expect_eq "--sample no errors" "$(col "$tmp/s42a.csv" 5 | tr -d '\n')" ""
 run sweep --sample 20 --seed 42 "${SAMPLE[@]}" -o "$tmp/s42b.csv"
@@ -234,7 +234,7 @@ run sweep "${BASE[@]}" --vary motion.speed=0.5,2 --vary mef.g3=0,8 --settle-frac
     -o "$tmp/same.csv"
 expect_rc "same cases: sweep" 0
 expect_eq "same cases: header" "$(head -n 1 "$tmp/same.csv")" \
-    "case,motion.speed,mef.g3,verdict,least_damping,tip_max,peak_torque,settling_time,tip_max_window,error"
+    "case,motion.speed,mef.g3,verdict,least_damping,tip_max_m,peak_torque_n_m,settling_time_s,tip_max_window_m,error"
 expect_eq "same cases: rows" "$(tail -n +2 "$tmp/same.csv" | wc -l | tr -d ' ')" 4
 # simulation metrics of a simulate CSV: tip_max peak_torque settling_time(F, |tip0|) window max
 sim_metrics() { # FILE F REF A B

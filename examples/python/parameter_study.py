@@ -21,9 +21,9 @@ import rotbeam
 def case(model, frequency):
     m = model.with_values({"ppf.frequency": frequency})
     r = rotbeam.simulate(m)
-    late = r.t >= r.t[-1] / 2
+    late = r.t_s >= r.t_s[-1] / 2
     s = rotbeam.stability(m)
-    return (frequency, float(np.sqrt(np.mean(r.tip_deflection[late] ** 2))),
+    return (frequency, float(np.sqrt(np.mean(r.tip_deflection_m[late] ** 2))),
             float(s.damping_ratio[~s.rigid][:2].min()), r.stats["steps"])
 
 

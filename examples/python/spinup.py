@@ -32,12 +32,12 @@ def main():
 
     fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(7, 6))
     for mtype, r in runs.items():
-        ax1.plot(r.t, r.tip_deflection * 1e3, label=f"{mtype} model" +
+        ax1.plot(r.t_s, r.tip_deflection_m * 1e3, label=f"{mtype} model" +
                  ("" if r.complete else " (stopped)"))
     ax1.set_ylabel("tip deflection v(L) [mm]")
     ax1.legend()
     r = runs["full"]
-    ax2.plot(r.t, r.hub_speed)
+    ax2.plot(r.t_s, r.hub_speed_rad_s)
     ax2.set_xlabel("t [s]")
     ax2.set_ylabel("hub speed [rad/s]")
     ax1.set_title(f"spin-up to {model.options['speed']:g} rad/s in "
@@ -45,12 +45,12 @@ def main():
     fig.tight_layout()
     fig.savefig(a.output, dpi=100)
     full = runs["full"]
-    print(f"full model: {len(full)} rows, tip deflection min {full.tip_deflection.min():.4g} m, "
-          f"at the end {full.tip_deflection[-1]:.4g} m; {full.stats['steps']} steps in "
+    print(f"full model: {len(full)} rows, tip deflection min {full.tip_deflection_m.min():.4g} m, "
+          f"at the end {full.tip_deflection_m[-1]:.4g} m; {full.stats['steps']} steps in "
           f"{full.stats['wall_time']:.2f} s")
     lin = runs["linear"]
     print(f"linear model: {'complete' if lin.complete else 'stopped: ' + lin.stop_message}, "
-          f"max |tip deflection| {abs(lin.tip_deflection).max():.4g} m")
+          f"max |tip deflection| {abs(lin.tip_deflection_m).max():.4g} m")
     print(f"wrote {a.output}")
 
 

@@ -8,7 +8,15 @@ from . import _lib
 from ._util import Progress, interruptible
 from .errors import SolverError, error_for
 
-COLUMNS = _lib.SAMPLE_FIELDS
+# The CSV column names of `rotbeam simulate`, each with its SI unit (docs/columns.md), in the
+# order of the rb_sample fields; the fields' own names (t, tip_deflection, ...: the names of
+# earlier versions) stay as aliases for a while: r.t is r.t_s, r["hub_speed"] is r["hub_speed_rad_s"].
+COLUMNS = ("t_s", "tip_deflection_m", "tip_axial_m", "hub_angle_rad", "hub_speed_rad_s",
+           "hub_acceleration_rad_s2", "hub_torque_n_m", "root_shear_n", "root_moment_n_m",
+           "energy_j", "angular_momentum_kg_m2_s", "ppf_moment_n_m", "filter_state_rad",
+           "mef_torque_n_m")
+ALIASES = dict(zip(_lib.SAMPLE_FIELDS, COLUMNS))
+assert len(COLUMNS) == len(_lib.SAMPLE_FIELDS)
 # rb_stop_reason's names, by value (RB_STOP_NONE .. RB_STOP_FAILED)
 STOP_REASONS = tuple(_lib.text(_lib.rb_stop_reason_name(k)) for k in range(7))
 _NCOL = len(COLUMNS)
@@ -18,9 +26,11 @@ assert _ROW_BYTES == 8 * _NCOL
 
 class SimulationResult:
     """The result of simulate(): one float64 array per column of the CSV of
-    ``rotbeam simulate`` (same names, same SI units, same numbers): t, tip_deflection,
-    tip_axial, hub_angle, hub_speed, hub_acceleration, hub_torque, root_shear, root_moment,
-    energy, angular_momentum, ppf_moment, filter_state, mef_torque.
+    ``rotbeam simulate`` (same names, same SI units, same numbers): t_s, tip_deflection_m,
+    tip_axial_m, hub_angle_rad, hub_speed_rad_s, hub_acceleration_rad_s2, hub_torque_n_m,
+    root_shear_n, root_moment_n_m, energy_j, angular_momentum_kg_m2_s, ppf_moment_n_m,
+    filter_state_rad, mef_torque_n_m. The names without the unit (t, tip_deflection, ...,
+    those of earlier versions) are aliases of the same arrays, kept for a while.
 
     Also: columns (the names in CSV order); data (rows x columns array, CSV order);
     stats (dict: steps, residual_evals, jacobian_evals, newton_iters, newton_fails,
@@ -40,11 +50,15 @@ class SimulationResult:
         self.stop_message = stop_message
         for k, name in enumerate(COLUMNS):
             setattr(self, name, data[:, k])
+        for old, name in ALIASES.items():
+            setattr(self, old, getattr(self, name))
 
     def __len__(self):
         return self.data.shape[0]
 
     def __getitem__(self, name):
+        if name in ALIASES:
+            name = ALIASES[name]
         return getattr(self, name) if name in COLUMNS else self.data[name]
 
     def __repr__(self):

@@ -34,11 +34,11 @@ def test_stability_equals_cli(values, cli, tmp_path):
     m = rotbeam.Model(values)
     s = rotbeam.stability(m)
     assert_same(np.arange(1, len(s) + 1), c["index"], "index")
-    for py, col in (("re", "re"), ("im", "im"), ("frequency", "frequency_rad_s"),
+    for py, col in (("re", "re_per_s"), ("im", "im_per_s"), ("frequency", "frequency_rad_s"),
                     ("frequency_hz", "frequency_hz"), ("damping_ratio", "damping_ratio")):
         assert_same(getattr(s, py), c[col], col)
     assert_same(s.rigid.astype(float), c["rigid"], "rigid")
-    assert_same(s.eigenvalues, c["re"] + 1j * c["im"], "eigenvalues")
+    assert_same(s.eigenvalues, c["re_per_s"] + 1j * c["im_per_s"], "eigenvalues")
     assert re.search(r"^verdict: (\w+)$", stdout, re.M).group(1) == s.verdict
     assert (rc == 3) == (s.verdict == "unstable") == (not s.stable)
     line = re.search(r"^effective hub inertia[^:]*: (\S+)", stdout, re.M).group(1)

@@ -50,7 +50,7 @@ def test_simulate_equals_cli(case, cli, tmp_path):
     r = rotbeam.simulate(model_of(path, values))
     assert r.complete and r.stop_reason == "done" and r.stop_message is None
     assert list(c) == list(r.columns)
-    assert len(r) == c["t"].size > 3
+    assert len(r) == c["t_s"].size > 3
     for name in r.columns:
         assert_same(r[name], c[name], name)
     cli_stats = [int(x) for x in STATS.search(err).groups()]
@@ -72,7 +72,7 @@ def test_early_stop_keeps_rows_like_the_cli(cli, tmp_path):
         rotbeam.simulate(rotbeam.Model(values))
     r = e.value.result
     assert e.value.status_name == "RB_ERR_SOLVER"
-    assert not r.complete and len(r) == c["t"].size > 1
+    assert not r.complete and len(r) == c["t_s"].size > 1
     for name in r.columns:
         assert_same(r[name], c[name], name)
     reason = re.search(r"stopped at t = \S+ s: (.*); partial results", err).group(1)
@@ -141,6 +141,9 @@ def test_result_layout():
     assert r.data.shape == (11, 14) and r.data.dtype == np.float64
     assert r.t[3] == 0.03 and r.t[-1] == 0.1  # the CSV's times, without binary noise
     assert r["hub_speed"] is not None and r.stats["steps"] > 0 and r.stats["wall_time"] > 0
+    # the names of earlier versions are aliases of the unit-suffixed columns (docs/columns.md)
+    assert r.t is r.t_s and r["hub_speed"] is r["hub_speed_rad_s"] and r.mef_torque is r.mef_torque_n_m
+    assert r.columns[:3] == ("t_s", "tip_deflection_m", "tip_axial_m")
 
 
 def test_more_rows_than_the_first_buffer():
