@@ -90,16 +90,18 @@ static const char usage[] =
     "  hub_torque_n_m     [N m] applied (torque profile) or needed (prescribed\n"
     "                     motion)\n"
     "  root_shear_n       shear force at the root [N], from the root reactions\n"
-    "  root_moment_n_m    bending moment at the root [N m]; root_shear R -\n"
-    "                     root_moment is the hub's torque on the beam to linear\n"
-    "                     order only (nonlinear runs miss v^T(M-K2)v alpha'' +\n"
-    "                     2 v'^T(M-K2)v alpha': 0.27 % at 0.02 s after a 5 cm\n"
-    "                     pluck); exact: hub_torque - I_h hub_acceleration\n"
+    "  root_moment_n_m    bending moment at the root [N m], from the root reactions;\n"
+    "                     root_shear R - root_moment is the hub's torque on the beam\n"
+    "                     to first order only (1 % off after a 5 cm pluck at\n"
+    "                     3 rad/s; the linear model at speed: 90 %, docs/equations.md)\n"
     "  energy_j           Hamiltonian of the system [J]\n"
     "  angular_momentum_kg_m2_s  about the hub axis [kg m^2/s]\n"
     "  ppf_moment_n_m     PPF piezo moment G eta [N m]\n"
     "  filter_state_rad   PPF filter output eta [rad]\n"
     "  mef_torque_n_m     MEF part of hub_torque [N m]\n"
+    "  root_torque_n_m    torque of the hub on the beam [N m], exact: the rate of the\n"
+    "                     beam's angular momentum about the hub axis (hub_torque -\n"
+    "                     I_h hub_acceleration; docs/equations.md)\n"
     "(earlier versions wrote the names without the unit: t, tip_deflection, ...;\n"
     "'rotbeam plot --x/--y' still takes those)\n"
     "\n"
@@ -136,7 +138,7 @@ const cli_command cli_cmd_simulate = {
 #define CSV_HEADER                                                                                 \
     "t_s,tip_deflection_m,tip_axial_m,hub_angle_rad,hub_speed_rad_s,hub_acceleration_rad_s2,"     \
     "hub_torque_n_m,root_shear_n,root_moment_n_m,energy_j,angular_momentum_kg_m2_s,"             \
-    "ppf_moment_n_m,filter_state_rad,mef_torque_n_m\n"
+    "ppf_moment_n_m,filter_state_rad,mef_torque_n_m,root_torque_n_m\n"
 
 typedef struct sim_args {
     cmdline cmd; /* the model file and the --set list */
@@ -205,19 +207,19 @@ static int validate(sim_args *a)
 static int on_sample(void *user, const rb_sample *s)
 {
     row_writer *w = user;
-    char c[14][CSV_DOUBLE_SIZE];
+    char c[15][CSV_DOUBLE_SIZE];
     struct timespec now;
 
     if (atomic_file_interrupted())
         return 1;
     errno = 0;
-    if (fprintf(w->out, "%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n",
+    if (fprintf(w->out, "%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n",
                 FIELD(0, rb_sim_output_time(s->t, w->step)), FIELD(1, s->tip_deflection),
                 FIELD(2, s->tip_axial), FIELD(3, s->hub_angle), FIELD(4, s->hub_speed),
                 FIELD(5, s->hub_acceleration), FIELD(6, s->hub_torque), FIELD(7, s->root_shear),
                 FIELD(8, s->root_moment), FIELD(9, s->energy), FIELD(10, s->angular_momentum),
                 FIELD(11, s->ppf_moment), FIELD(12, s->filter_state),
-                FIELD(13, s->mef_torque)) < 0) {
+                FIELD(13, s->mef_torque), FIELD(14, s->root_torque)) < 0) {
         w->write_errno = errno ? errno : EIO;
         return 1;
     }

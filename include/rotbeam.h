@@ -504,6 +504,9 @@ typedef struct rb_sample {
     double ppf_moment;       /**< [N m] piezo moment G eta applied at the patch end (and -G eta at the root) */
     double filter_state;     /**< eta, the PPF filter output [rad] */
     double mef_torque;       /**< [N m] the MEF part of the hub torque */
+    double root_torque;      /**< [N m] the torque of the hub on the beam, exact: d/dt of the beam's
+                                  angular momentum about the hub axis (root_shear R - root_moment is it
+                                  to first order in the deflection only; docs/equations.md) */
 } rb_sample;
 
 /** Called at every output time; a non-zero return stops the run (RB_ERR_CANCELLED). */

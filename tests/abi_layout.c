@@ -50,7 +50,7 @@ int main(void)
     F(rb_sample, hub_angle); F(rb_sample, hub_speed); F(rb_sample, hub_acceleration);
     F(rb_sample, hub_torque); F(rb_sample, root_shear); F(rb_sample, root_moment);
     F(rb_sample, energy); F(rb_sample, angular_momentum); F(rb_sample, ppf_moment);
-    F(rb_sample, filter_state); F(rb_sample, mef_torque);
+    F(rb_sample, filter_state); F(rb_sample, mef_torque); F(rb_sample, root_torque);
     S(rb_sim_stats); F(rb_sim_stats, steps); F(rb_sim_stats, residual_evals);
     F(rb_sim_stats, jacobian_evals); F(rb_sim_stats, newton_iters);
     F(rb_sim_stats, newton_fails); F(rb_sim_stats, error_test_fails); F(rb_sim_stats, t_reached);

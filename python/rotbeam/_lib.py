@@ -157,7 +157,7 @@ class rb_sim_options(Struct):
 
 SAMPLE_FIELDS = ("t", "tip_deflection", "tip_axial", "hub_angle", "hub_speed",
                  "hub_acceleration", "hub_torque", "root_shear", "root_moment", "energy",
-                 "angular_momentum", "ppf_moment", "filter_state", "mef_torque")
+                 "angular_momentum", "ppf_moment", "filter_state", "mef_torque", "root_torque")
 
 
 class rb_sample(Struct):

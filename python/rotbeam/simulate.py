@@ -14,7 +14,7 @@ from .errors import SolverError, error_for
 COLUMNS = ("t_s", "tip_deflection_m", "tip_axial_m", "hub_angle_rad", "hub_speed_rad_s",
            "hub_acceleration_rad_s2", "hub_torque_n_m", "root_shear_n", "root_moment_n_m",
            "energy_j", "angular_momentum_kg_m2_s", "ppf_moment_n_m", "filter_state_rad",
-           "mef_torque_n_m")
+           "mef_torque_n_m", "root_torque_n_m")
 ALIASES = dict(zip(_lib.SAMPLE_FIELDS, COLUMNS))
 assert len(COLUMNS) == len(_lib.SAMPLE_FIELDS)
 # rb_stop_reason's names, by value (RB_STOP_NONE .. RB_STOP_FAILED)
@@ -29,7 +29,8 @@ class SimulationResult:
     ``rotbeam simulate`` (same names, same SI units, same numbers): t_s, tip_deflection_m,
     tip_axial_m, hub_angle_rad, hub_speed_rad_s, hub_acceleration_rad_s2, hub_torque_n_m,
     root_shear_n, root_moment_n_m, energy_j, angular_momentum_kg_m2_s, ppf_moment_n_m,
-    filter_state_rad, mef_torque_n_m. The names without the unit (t, tip_deflection, ...,
+    filter_state_rad, mef_torque_n_m, root_torque_n_m (the exact torque of the hub on the beam,
+    docs/equations.md). The names without the unit (t, tip_deflection, ...,
     those of earlier versions) are aliases of the same arrays, kept for a while.
 
     Also: columns (the names in CSV order); data (rows x columns array, CSV order);

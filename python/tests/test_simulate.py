@@ -138,7 +138,7 @@ def test_ctrl_c_stops_the_run_cleanly(tmp_path):
 def test_result_layout():
     r = rotbeam.simulate(rotbeam.Model({"output.duration": 0.1, "output.step": 0.01,
                                         "mesh.elements": 3}))
-    assert r.data.shape == (11, 14) and r.data.dtype == np.float64
+    assert r.data.shape == (11, 15) and r.data.dtype == np.float64
     assert r.t[3] == 0.03 and r.t[-1] == 0.1  # the CSV's times, without binary noise
     assert r["hub_speed"] is not None and r.stats["steps"] > 0 and r.stats["wall_time"] > 0
     # the names of earlier versions are aliases of the unit-suffixed columns (docs/columns.md)

@@ -107,6 +107,9 @@ void rb_dyn_from_band(const rb_dyn *d, const double *xb, double *x);
 /** S0 = EI v'''(0) and M0 = EI v''(0) from the reactions at the clamped root DOFs. */
 void rb_dyn_root_forces(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
                         const rb_dyn_held *u, double *S0, double *M0);
+/** The exact torque of the hub on the beam, d/dt of the beam's angular momentum about the hub
+    axis, from the hub load (rb_dyn_output_quantities) and the hub acceleration. */
+double rb_dyn_root_torque(const rb_dyn *d, double hub_load, double accel);
 
 /* control.c */
 /** Piezo moment G eta (continuous filter) or the held digital value [N m]. */

@@ -40,3 +40,18 @@ void rb_dyn_root_forces(const rb_dyn *d, double t, const double *q, const double
     *S0 = r[0];
     *M0 = -r[1];
 }
+
+/*
+ * The exact torque of the hub on the beam (docs/equations.md, "Root reactions"). The hub row is
+ * dH/dt = tau with H = I_h alpha' + H_b, H_b = m_a alpha' + C_v v' - u'^T C_uv v + v'^T C_vu u
+ * the beam's part (m_a = I_b + u^T M_u u + 2 K_u2 u + v^T (K_v1 - K_g) v). The hub alone turns by
+ * I_h alpha'' = tau - tau_b, so tau_b = dH_b/dt = hub_load - I_h alpha'', with hub_load the hub
+ * row without the applied torque (rb_dyn_output_quantities, the same sums as rb_dyn_residual):
+ *   tau_b = m_a alpha'' + m_a' alpha' + C_v v'' - u''^T C_uv v + v''^T C_vu u.
+ * To first order in the deflection this is S0 R - M0 (plus alpha'^2 phi^T K_v1 v in the linear model,
+ * phi the rigid rotation R + x).
+ */
+double rb_dyn_root_torque(const rb_dyn *d, double hub_load, double accel)
+{
+    return hub_load - d->fe->Ih * accel;
+}

@@ -173,6 +173,7 @@ static void make_sample(const rb_dyn *d, const rb_dyn_held *u, double t, const d
     out->hub_acceleration = h.accel;
     out->hub_torque = d->has_hub ? rb_dyn_hub_torque(d, t, q, w, a, u) : load;
     rb_dyn_root_forces(d, t, q, w, a, u, &out->root_shear, &out->root_moment);
+    out->root_torque = rb_dyn_root_torque(d, load, h.accel);
     out->ppf_moment = rb_dyn_piezo_moment(d, q, u);
     out->filter_state = d->has_eta ? q[d->oe] : 0.0; /* digital filter: set by the run loop */
     out->mef_torque = d->mef ? out->hub_torque : 0.0;
