@@ -66,6 +66,6 @@ run_cmd octave-cli -q --no-gui "$tmp/check.m"
 expect_eq "octave: linearize plant.mat = the CSV matrices, names" "$(sed -n 1p "$tmp/stdout")" 1
 expect_eq "octave: modes.mat = modes.csv" "$(sed -n 2p "$tmp/stdout")" 1
 expect_eq "octave: modes field is a cell array" "$(sed -n 3p "$tmp/stdout")" 1
-expect_eq "octave: run.mat = run.csv, 14 variables" "$(sed -n 4p "$tmp/stdout")" "1 14"
+expect_eq "octave: run.mat = run.csv, 15 variables" "$(sed -n 4p "$tmp/stdout")" "1 15"
 expect_eq "octave: stop.partial.mat = stop.csv.partial" "$(sed -n 5p "$tmp/stdout")" 1
 finish

@@ -14,6 +14,7 @@ harness_start required "$@"
 run_timeout=120 # s, each run of the tool
 HEADER=t_s,tip_deflection_m,tip_axial_m,hub_angle_rad,hub_speed_rad_s,hub_acceleration_rad_s2,hub_torque_n_m,root_shear_n
 HEADER=$HEADER,root_moment_n_m,energy_j,angular_momentum_kg_m2_s,ppf_moment_n_m,filter_state_rad,mef_torque_n_m
+HEADER=$HEADER,root_torque_n_m
 # A short, cheap run: 0, 0.1, ..., 0.5 s on 4 elements (6 rows).
 SHORT=(--set output.duration=0.5 --set output.step=0.1 --set mesh.elements=4)
 
@@ -63,8 +64,8 @@ expect_rc "short run" 0
 expect_eq "short run: header" "$(header_of "$tmp/stdout")" "$HEADER"
 expect_eq "short run: rows (0.5 s / 0.1 s + 1)" "$(rows_in "$tmp/stdout")" 6
 expect_eq "short run: --quiet stderr" "$err" ""
-expect_awk "short run: not 14 numeric fields per row" "$tmp/stdout" \
-    'NR > 1 { if (NF != 14) bad = 1; for (i = 1; i <= NF; i++) if ($i !~ /^-?[0-9.]+(e[-+]?[0-9]+)?$/) bad = 1 }'
+expect_awk "short run: not 15 numeric fields per row" "$tmp/stdout" \
+    'NR > 1 { if (NF != 15) bad = 1; for (i = 1; i <= NF; i++) if ($i !~ /^-?[0-9.]+(e[-+]?[0-9]+)?$/) bad = 1 }'
 expect_awk "short run: times are not 0, 0.1, ..., 0.5" "$tmp/stdout" \
     'NR > 1 { d = $1 - (NR - 2) * 0.1; if (d * d > 1e-20) bad = 1 }'
 # No controller: the control columns are 0, and no stability warning.
@@ -101,6 +102,10 @@ done
 run simulate "${SHORT[@]}" --set model.type=full --set motion.speed=2.5 -q
 expect_rc "model.type=full" 0
 expect_awk "model.type=full: hub_speed != 2.5" "$tmp/stdout" 'NR > 1 && $5 != 2.5 { bad = 1 }'
+# at a constant prescribed speed the hub does not accelerate: the torque it needs is the torque
+# on the beam (root_torque = hub_torque - I_h alpha''; its accuracy: tests/test_root_reactions.c)
+expect_awk "model.type=full, constant speed: root_torque_n_m != hub_torque_n_m" "$tmp/stdout" \
+    'NR > 1 && $15 != $7 { bad = 1 }'
 
 # The Kane beam spun up to 6 rad/s lags behind the rotation: the tip deflection becomes negative
 # (and the prescribed speed rises from 0 without passing 6).
