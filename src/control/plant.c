@@ -75,6 +75,100 @@ static void name_states(const rb_dyn *d, char (*names)[24])
     }
 }
 
+/* A, B: the hub torque on the hub equation, the piezo moment on theta(l_p): R = ... - u, E = -e */
+static rb_status plant_state_space(const rb_linear *l, int itp, rb_plant *pl, rb_error *err)
+{
+    const int N = l->N;
+    double *E = calloc((size_t)N * 2, sizeof *E); /* the inputs' place in the residual */
+    if (!E) return rb_error_set(err, RB_ERR_NOMEM, "out of memory (plant, %d states)", pl->nx);
+    E[(size_t)l->d->oa * 2 + 0] = -1.0;
+    E[(size_t)itp * 2 + 1] = -1.0;
+    const int info = rb_linear_state_space(l, E, 2, pl->A, pl->B);
+    free(E);
+    if (info == RB_LINEAR_NOMEM)
+        return rb_error_set(err, RB_ERR_NOMEM, "out of memory (plant mass matrix of order %d)", N);
+    if (info != 0) return rb_error_set(err, RB_ERR_LAPACK, "plant mass matrix singular");
+    return RB_OK;
+}
+
+/* output 3, the root torque, affine in (q, w, a) about the steady state: the coefficients of q
+   and w into C's row, those of a into ca */
+static void root_torque_row(const rb_linear *l, double *q, double *w, double *a, double *C, double *ca)
+{
+    const rb_dyn *d = l->d;
+    const int N = l->N;
+    memcpy(q, l->q0, (size_t)N * sizeof *q);
+    memcpy(w, l->w0, (size_t)N * sizeof *w);
+    double S0, M0;
+    rb_dyn_root_forces(d, 0.0, q, w, a, NULL, &S0, &M0);
+    const double base = S0 * l->fe->R - M0;
+    for (int kind = 0; kind < 3; kind++)
+        for (int j = 0; j < N; j++) {
+            double *z = kind == 0 ? q : kind == 1 ? w : a;
+            const double keep = z[j];
+            z[j] = keep + 1.0;
+            rb_dyn_root_forces(d, 0.0, q, w, a, NULL, &S0, &M0);
+            z[j] = keep;
+            const double c = S0 * l->fe->R - M0 - base;
+            if (kind < 2) C[kind * N + j] += c;
+            else ca[j] = c;
+        }
+}
+
+/* C, D: v(L), theta(l_p) and the root torque with a = w' = (rows N.. of) A x + B u substituted */
+static rb_status plant_outputs(const rb_linear *l, int itp, rb_plant *pl, rb_error *err)
+{
+    const rb_dyn *d = l->d;
+    const int N = l->N, nx = pl->nx;
+    double *ca = calloc((size_t)N, sizeof *ca), *q = calloc((size_t)N, sizeof *q);
+    double *w = calloc((size_t)N, sizeof *w), *a = calloc((size_t)N, sizeof *a);
+    rb_status st = RB_OK;
+    if (!ca || !q || !w || !a) {
+        st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (plant, %d states)", nx);
+        goto done;
+    }
+    pl->C[0 * nx + d->ov + d->nv - 2] = 1.0;
+    pl->C[1 * nx + itp] = 1.0;
+    root_torque_row(l, q, w, a, pl->C + 2 * nx, ca);
+    for (int j = 0; j < nx; j++) {
+        double s = 0.0;
+        for (int i = 0; i < N; i++) s += ca[i] * pl->A[(size_t)(N + i) * nx + j];
+        pl->C[2 * nx + j] += s;
+    }
+    for (int k = 0; k < 2; k++) {
+        double s = 0.0;
+        for (int i = 0; i < N; i++) s += ca[i] * pl->B[(size_t)(N + i) * 2 + k];
+        pl->D[2 * 2 + k] = s;
+    }
+    pl->D[2 * 2 + 1] += 1.0; /* the piezo moment's root end enters r_theta0 directly */
+done:
+    free(ca);
+    free(q);
+    free(w);
+    free(a);
+    return st;
+}
+
+/* an empty plant of nx states, 2 inputs, 3 outputs (NULL: out of memory) */
+static rb_plant *plant_alloc(int nx)
+{
+    rb_plant *pl = calloc(1, sizeof *pl);
+    if (!pl) return NULL;
+    pl->nx = nx;
+    pl->nu = 2;
+    pl->ny = 3;
+    pl->A = calloc((size_t)nx * nx, sizeof *pl->A);
+    pl->B = calloc((size_t)nx * 2, sizeof *pl->B);
+    pl->C = calloc((size_t)3 * nx, sizeof *pl->C);
+    pl->D = calloc((size_t)3 * 2, sizeof *pl->D);
+    pl->names = calloc((size_t)nx, sizeof *pl->names);
+    if (!pl->A || !pl->B || !pl->C || !pl->D || !pl->names) {
+        rb_plant_destroy(pl);
+        return NULL;
+    }
+    return pl;
+}
+
 rb_status rb_plant_create(const rb_params *p, const rb_sim_options *o, rb_plant **out, rb_error *err)
 {
     if (!out || !p || !o) return rb_error_set(err, RB_ERR_INVALID, "rb_plant_create: NULL argument");
@@ -90,81 +184,12 @@ rb_status rb_plant_create(const rb_params *p, const rb_sim_options *o, rb_plant 
     rb_linear *l = NULL;
     st = rb_linear_create(&pp, &po, &l, err);
     if (st != RB_OK) return st;
-    const rb_dyn *d = l->d;
-    const int N = l->N, nx = 2 * N;
-    const int patch = rb_fe_node_at(l->fe, lp), itp = d->ov + 2 * (patch - 1) + 1;
-    rb_plant *pl = calloc(1, sizeof *pl);
-    double *E = calloc((size_t)N * 2, sizeof *E); /* the inputs' place in the residual */
-    double *cq = calloc((size_t)3 * N, sizeof *cq), *q = calloc((size_t)N, sizeof *q);
-    double *w = calloc((size_t)N, sizeof *w), *a = calloc((size_t)N, sizeof *a);
-    if (!pl || !E || !cq || !q || !w || !a) {
-        st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (plant, %d states)", nx);
-        goto done;
-    }
-    pl->nx = nx;
-    pl->nu = 2;
-    pl->ny = 3;
-    pl->A = calloc((size_t)nx * nx, sizeof *pl->A);
-    pl->B = calloc((size_t)nx * 2, sizeof *pl->B);
-    pl->C = calloc((size_t)3 * nx, sizeof *pl->C);
-    pl->D = calloc((size_t)3 * 2, sizeof *pl->D);
-    pl->names = calloc((size_t)nx, sizeof *pl->names);
-    if (!pl->A || !pl->B || !pl->C || !pl->D || !pl->names) {
-        st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (plant, %d states)", nx);
-        goto done;
-    }
-    /* hub torque on the hub equation, piezo moment on theta(l_p): R = ... - u, so E = -e */
-    E[(size_t)d->oa * 2 + 0] = -1.0;
-    E[(size_t)itp * 2 + 1] = -1.0;
-    const int info = rb_linear_state_space(l, E, 2, pl->A, pl->B);
-    if (info == RB_LINEAR_NOMEM) {
-        st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (plant mass matrix of order %d)", N);
-        goto done;
-    }
-    if (info != 0) {
-        st = rb_error_set(err, RB_ERR_LAPACK, "plant mass matrix singular");
-        goto done;
-    }
-    /* outputs 1 and 2 */
-    pl->C[0 * nx + d->ov + d->nv - 2] = 1.0;
-    pl->C[1 * nx + itp] = 1.0;
-    /* output 3: root torque, affine in (q, w, a) about the steady state */
-    memcpy(q, l->q0, (size_t)N * sizeof *q);
-    memcpy(w, l->w0, (size_t)N * sizeof *w);
-    double S0, M0;
-    rb_dyn_root_forces(d, 0.0, q, w, a, NULL, &S0, &M0);
-    const double base = S0 * l->fe->R - M0;
-    double *ca = cq; /* coefficients of a */
-    for (int kind = 0; kind < 3; kind++)
-        for (int j = 0; j < N; j++) {
-            double *z = kind == 0 ? q : kind == 1 ? w : a;
-            const double keep = z[j];
-            z[j] = keep + 1.0;
-            rb_dyn_root_forces(d, 0.0, q, w, a, NULL, &S0, &M0);
-            z[j] = keep;
-            const double c = S0 * l->fe->R - M0 - base;
-            if (kind < 2) pl->C[2 * nx + kind * N + j] += c;
-            else ca[j] = c;
-        }
-    /* substitute a = w' = (rows N.. of) A x + B u */
-    for (int j = 0; j < nx; j++) {
-        double s = 0.0;
-        for (int i = 0; i < N; i++) s += ca[i] * pl->A[(size_t)(N + i) * nx + j];
-        pl->C[2 * nx + j] += s;
-    }
-    for (int k = 0; k < 2; k++) {
-        double s = 0.0;
-        for (int i = 0; i < N; i++) s += ca[i] * pl->B[(size_t)(N + i) * 2 + k];
-        pl->D[2 * 2 + k] = s;
-    }
-    pl->D[2 * 2 + 1] += 1.0; /* the piezo moment's root end enters r_theta0 directly */
-    name_states(d, pl->names);
-done:
-    free(E);
-    free(cq);
-    free(q);
-    free(w);
-    free(a);
+    const int patch = rb_fe_node_at(l->fe, lp), itp = l->d->ov + 2 * (patch - 1) + 1;
+    rb_plant *pl = plant_alloc(2 * l->N);
+    if (!pl) st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (plant, %d states)", 2 * l->N);
+    if (st == RB_OK) st = plant_state_space(l, itp, pl, err);
+    if (st == RB_OK) st = plant_outputs(l, itp, pl, err);
+    if (st == RB_OK) name_states(l->d, pl->names);
     rb_linear_destroy(l);
     if (st != RB_OK) {
         rb_plant_destroy(pl);

@@ -146,26 +146,11 @@ static void project(const modal_basis *b, const double *X, double *out)
     free(XT);
 }
 
-static rb_status assemble(const modal_basis *b, int static_correction, rb_plant *pl,
-                          rb_error *err)
+/* the rows of A and B of the modal coordinates eta' = deta/dt (projected Ar, Br, T^T E) and the
+   state names */
+static void modal_states(const modal_basis *b, const double *Ar, const double *Br, rb_plant *pl)
 {
     const int N = b->N, r = b->r, nx = 2 * r;
-    pl->nx = nx;
-    pl->nu = 2;
-    pl->ny = NYR;
-    pl->A = calloc((size_t)nx * nx, sizeof *pl->A);
-    pl->B = calloc((size_t)nx * 2, sizeof *pl->B);
-    pl->C = calloc((size_t)pl->ny * nx, sizeof *pl->C);
-    pl->D = malloc((size_t)pl->ny * 2 * sizeof *pl->D);
-    pl->names = calloc((size_t)nx, sizeof *pl->names);
-    double *Ar = malloc((size_t)r * r * sizeof *Ar), *Br = malloc((size_t)r * r * sizeof *Br);
-    if (!pl->A || !pl->B || !pl->C || !pl->D || !pl->names || !Ar || !Br) {
-        free(Ar);
-        free(Br);
-        return rb_error_set(err, RB_ERR_NOMEM, "out of memory (reduced model)");
-    }
-    project(b, b->A, Ar);
-    project(b, b->B, Br);
     for (int a = 0; a < r; a++) {
         pl->A[a * nx + r + a] = 1.0;
         for (int k = 0; k < r; k++) {
@@ -180,13 +165,16 @@ static rb_status assemble(const modal_basis *b, int static_correction, rb_plant 
         snprintf(pl->names[a], 24, a == 0 ? "eta_rigid" : "eta_%d", a);
         snprintf(pl->names[r + a], 24, a == 0 ? "deta_rigid/dt" : "deta_%d/dt", a);
     }
+}
+
+/* C and D of the outputs C_q q + C_w w + C_a a + D u with q = T eta and a from the state equations */
+static rb_status modal_outputs(const modal_basis *b, const double *Ar, const double *Br, rb_plant *pl,
+                               rb_error *err)
+{
+    const int N = b->N, r = b->r, nx = 2 * r;
     /* T^T-side rows: C_x T for x = q, w, a (NYR x r) */
     double *CT = calloc((size_t)3 * NYR * r, sizeof *CT);
-    if (!CT) {
-        free(Ar);
-        free(Br);
-        return rb_error_set(err, RB_ERR_NOMEM, "out of memory (reduced model)");
-    }
+    if (!CT) return rb_error_set(err, RB_ERR_NOMEM, "out of memory (reduced model)");
     const double *Cx[3] = {b->Cq, b->Cw, b->Ca};
     for (int x = 0; x < 3; x++)
         for (int o = 0; o < NYR; o++)
@@ -213,20 +201,51 @@ static rb_status assemble(const modal_basis *b, int static_correction, rb_plant 
         }
     }
     free(CT);
+    return RB_OK;
+}
+
+/* the static correction of the modes left out: D += C_q phi_k phi_k^T E / lambda_k, k >= r */
+static void static_correction_of(const modal_basis *b, rb_plant *pl)
+{
+    const int N = b->N, r = b->r;
+    for (int k = r; k < N; k++) {
+        double pe[2] = {0.0, 0.0};
+        for (int j = 0; j < N; j++)
+            for (int i = 0; i < 2; i++) pe[i] += b->phi[j * N + k] * b->E[j * 2 + i];
+        for (int o = 0; o < NYR; o++) {
+            double cp = 0.0;
+            for (int j = 0; j < N; j++) cp += b->Cq[o * N + j] * b->phi[j * N + k];
+            for (int i = 0; i < 2; i++) pl->D[o * 2 + i] += cp * pe[i] / b->lambda[k];
+        }
+    }
+}
+
+static rb_status assemble(const modal_basis *b, int static_correction, rb_plant *pl,
+                          rb_error *err)
+{
+    const int r = b->r, nx = 2 * r;
+    pl->nx = nx;
+    pl->nu = 2;
+    pl->ny = NYR;
+    pl->A = calloc((size_t)nx * nx, sizeof *pl->A);
+    pl->B = calloc((size_t)nx * 2, sizeof *pl->B);
+    pl->C = calloc((size_t)pl->ny * nx, sizeof *pl->C);
+    pl->D = malloc((size_t)pl->ny * 2 * sizeof *pl->D);
+    pl->names = calloc((size_t)nx, sizeof *pl->names);
+    double *Ar = malloc((size_t)r * r * sizeof *Ar), *Br = malloc((size_t)r * r * sizeof *Br);
+    rb_status st = RB_OK;
+    if (!pl->A || !pl->B || !pl->C || !pl->D || !pl->names || !Ar || !Br) {
+        st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (reduced model)");
+    } else {
+        project(b, b->A, Ar);
+        project(b, b->B, Br);
+        modal_states(b, Ar, Br, pl);
+        st = modal_outputs(b, Ar, Br, pl, err);
+    }
     free(Ar);
     free(Br);
-    if (static_correction)
-        for (int k = r; k < N; k++) { /* D += C_q phi_k phi_k^T E / lambda_k */
-            double pe[2] = {0.0, 0.0};
-            for (int j = 0; j < N; j++)
-                for (int i = 0; i < 2; i++) pe[i] += b->phi[j * N + k] * b->E[j * 2 + i];
-            for (int o = 0; o < NYR; o++) {
-                double cp = 0.0;
-                for (int j = 0; j < N; j++) cp += b->Cq[o * N + j] * b->phi[j * N + k];
-                for (int i = 0; i < 2; i++) pl->D[o * 2 + i] += cp * pe[i] / b->lambda[k];
-            }
-        }
-    return RB_OK;
+    if (st == RB_OK && static_correction) static_correction_of(b, pl);
+    return st;
 }
 
 rb_status rb_plant_reduce(const rb_params *p, const rb_sim_options *o, int modes, int static_correction,

@@ -17,6 +17,38 @@
 
 #include "dynamics/dynamics.h"
 
+/* y1 = A1 x1, y2 = A2 x2, y3 = A3 x3 for symmetric bands of one order and width in one pass
+   over the columns, each product summed in the order of rb_band_matvec (the same bits); the
+   y must not overlap the x */
+static void band_matvec3(const rb_band *A1, const double *x1, double *y1, const rb_band *A2, const double *x2,
+                         double *y2, const rb_band *A3, const double *x3, double *y3)
+{
+    const int n = A1->n, kd = A1->kd;
+    if (A2->n != n || A3->n != n || A2->kd != kd || A3->kd != kd) {
+        rb_band_matvec(A1, x1, y1);
+        rb_band_matvec(A2, x2, y2);
+        rb_band_matvec(A3, x3, y3);
+        return;
+    }
+    for (int j = 0; j < n; j++) {
+        const size_t off = (size_t)j * (size_t)(kd + 1) + (size_t)kd - (size_t)j;
+        const double *c1 = A1->ab + off, *c2 = A2->ab + off, *c3 = A3->ab + off;
+        const int i0 = j - kd > 0 ? j - kd : 0;
+        const double z1 = x1[j], z2 = x2[j], z3 = x3[j];
+        double s1 = c1[j] * z1, s2 = c2[j] * z2, s3 = c3[j] * z3;
+        for (int i = i0; i < j; i++) {
+            y1[i] += c1[i] * z1;
+            s1 += c1[i] * x1[i];
+            y2[i] += c2[i] * z2;
+            s2 += c2[i] * x2[i];
+            y3[i] += c3[i] * z3;
+            s3 += c3[i] * x3[i];
+        }
+        y1[j] = s1;
+        y2[j] = s2;
+        y3[j] = s3;
+    }
+}
 
 void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w, const double *a,
                      const rb_dyn_held *u, double *r, double *hub_load, rb_dyn_work *ws)
@@ -28,12 +60,11 @@ void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w
     const double b = h.speed, g = h.accel;
     const double *v = q + d->ov, *vd = w + d->ov, *va = a + d->ov;
     double *rv = r + d->ov;
-    double *t1 = ws->t1, *t2 = ws->t2;
+    double *t1 = ws->t1, *t2 = ws->t2, *Dv = ws->t3;
 
     const double ra = d->fe->damping_mass, rk = d->fe->damping_stiffness;
-    /* transverse */
-    rb_band_matvec(fe->Mv, va, rv);
-    rb_band_matvec(fe->Kv, v, t1);
+    /* transverse: Mv v'', Kv v and (Mv - Kg) v */
+    band_matvec3(fe->Mv, va, rv, fe->Kv, v, t1, d->D, v, Dv);
     for (int i = 0; i < nv; i++) rv[i] += t1[i] + g * fe->Cv[i];
     if (ra != 0.0 || rk != 0.0) {
         rb_band_matvec(fe->Mv, vd, t1);
@@ -45,19 +76,16 @@ void rb_dyn_residual(const rb_dyn *d, double t, const double *q, const double *w
         const double wf = d->o.control.ppf_frequency, xf = d->o.control.ppf_damping;
         r[d->oe] = a[d->oe] + 2.0 * xf * wf * w[d->oe] + wf * wf * (q[d->oe] - q[d->itp]);
     }
-    rb_band_matvec(d->D, v, t1); /* (Mv - Kg) v */
-    for (int i = 0; i < nv; i++) rv[i] -= b * b * t1[i];
-    double m_a = fe->Ib + rb_vec_dot(v, t1, nv);
-    double mdot = 2.0 * rb_vec_dot(vd, t1, nv);
+    for (int i = 0; i < nv; i++) rv[i] -= b * b * Dv[i];
+    double m_a = fe->Ib + rb_vec_dot(v, Dv, nv);
+    double mdot = 2.0 * rb_vec_dot(vd, Dv, nv);
     double load = rb_vec_dot(fe->Cv, va, nv);
 
     if (d->has_u) {
         const double *u = q + d->ou, *ud = w + d->ou, *ua = a + d->ou;
         double *ru = r + d->ou;
         /* axial */
-        rb_band_matvec(fe->Mu, ua, ru);
-        rb_band_matvec(fe->Ku, u, t1);
-        rb_band_matvec(fe->Mu, u, t2);
+        band_matvec3(fe->Mu, ua, ru, fe->Ku, u, t1, fe->Mu, u, t2);
         for (int i = 0; i < nu; i++) ru[i] += t1[i] - b * b * t2[i] - b * b * fe->Ku2[i];
         m_a += rb_vec_dot(u, t2, nu) + 2.0 * rb_vec_dot(fe->Ku2, u, nu);
         if (ra != 0.0 || rk != 0.0) {

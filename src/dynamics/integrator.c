@@ -213,6 +213,92 @@ void rb_integrator_destroy(rb_integrator *it)
     free(it);
 }
 
+/* Absolute tolerances: atol on the coordinates; on the velocities (which only enter the Newton
+   convergence test, see ida_error_test_on_q) atol * 1e3 / T with T the beam's time scale
+   sqrt(rho A L^4 / EI). Without that, the roundoff of x_w = cj x_q - b_q (amplified by cj ~ 1/h)
+   stalls Newton at tiny steps on fine meshes. */
+static int ida_tolerances(rb_integrator *it, const rb_dyn *d)
+{
+    const int N = it->N;
+    const rb_sim_options *o = &d->o;
+    N_Vector av = N_VClone(it->y);
+    if (!av) return IDA_MEM_FAIL;
+    const rb_fe *fe = d->fe;
+    const double T = sqrt(fe->rhoA * pow(fe->L, 4) / fe->EI);
+    double *AV = N_VGetArrayPointer(av);
+    for (int i = 0; i < 2 * N; i++) AV[i] = i < N ? o->atol : o->atol * 1e3 / T;
+    const int flag = IDASVtolerances(it->ida, o->rtol, av);
+    N_VDestroy(av);
+    return flag;
+}
+
+/* The local error test is applied to the coordinates q only (the velocities are flagged
+   "algebraic" for the test, IDASetSuppressAlg): a point-force pluck gives the highest FE modes
+   velocity amplitudes above any useful atol but negligible displacements; testing q lets BDF2
+   damp them instead of resolving frequencies of 1e5-1e6 rad/s. */
+static int ida_error_test_on_q(rb_integrator *it)
+{
+    const int N = it->N;
+    N_Vector id = N_VClone(it->y);
+    if (!id) return IDA_MEM_FAIL;
+    double *ID = N_VGetArrayPointer(id);
+    for (int i = 0; i < 2 * N; i++) ID[i] = i < N ? 1.0 : 0.0;
+    int flag = IDASetId(it->ida, id);
+    if (!flag) flag = IDASetSuppressAlg(it->ida, SUNTRUE);
+    N_VDestroy(id);
+    return flag;
+}
+
+/* IDA on the residual with our linear solver, tolerances, order limit and step limit */
+static int ida_configure(rb_integrator *it, const rb_dyn *d)
+{
+    int flag = IDASetErrHandlerFn(it->ida, silent_errors, it);
+    if (!flag) flag = IDAInit(it->ida, residual, 0.0, it->y, it->yp);
+    if (!flag) flag = IDASetUserData(it->ida, it);
+    if (!flag) flag = ida_tolerances(it, d);
+    if (!flag) flag = IDASetLinearSolver(it->ida, it->LS, it->A);
+    if (!flag) flag = IDASetJacFn(it->ida, jacobian);
+    /* BDF orders above 2 are not A-stable: the undamped stiff bending and axial modes (eigenvalues
+       on the imaginary axis) would force tiny steps. BDF2 is A-stable and damps them. */
+    if (!flag) flag = IDASetMaxOrd(it->ida, 2);
+    if (!flag) flag = ida_error_test_on_q(it);
+    it->max_steps = d->o.max_steps > 0 ? d->o.max_steps : RB_DEFAULT_MAX_STEPS;
+    if (!flag) flag = IDASetMaxNumSteps(it->ida, it->max_steps);
+    return flag;
+}
+
+/* the operations of our SUNLinearSolver (the bordered band LU of the reduced system) */
+static void linear_solver_ops(rb_integrator *it)
+{
+    it->LS->content = it;
+    it->LS->ops->gettype = ls_type;
+    it->LS->ops->getid = ls_id;
+    it->LS->ops->initialize = ls_init;
+    it->LS->ops->setup = ls_setup;
+    it->LS->ops->solve = ls_solve;
+    it->LS->ops->free = ls_free;
+}
+
+/* the work space, vectors and IDA objects of the BDF path */
+static int ida_allocate(rb_integrator *it, const rb_dyn *d)
+{
+    const int N = it->N;
+    it->S = rb_bordered_create(d->nb, d->kd, d->has_hub);
+    it->T = rb_bordered_create(d->nb, d->kd, d->has_hub);
+    it->bq = malloc((size_t)N * sizeof(double));
+    it->bw = malloc((size_t)N * sizeof(double));
+    it->tmp = malloc((size_t)N * sizeof(double));
+    it->ws = rb_dyn_work_create(d);
+    if (!it->S || !it->T || !it->bq || !it->bw || !it->tmp || !it->ws || SUNContext_Create(NULL, &it->ctx) != 0)
+        return -1;
+    it->y = N_VNew_Serial(2 * N, it->ctx);
+    it->yp = N_VNew_Serial(2 * N, it->ctx);
+    it->ida = IDACreate(it->ctx);
+    it->A = mat_new(it->ctx, it);
+    it->LS = SUNLinSolNewEmpty(it->ctx);
+    return it->y && it->yp && it->ida && it->A && it->LS ? 0 : -1;
+}
+
 rb_status rb_integrator_create(const rb_dyn *d, const double *q0, const double *w0, const double *a0,
                                rb_integrator **out, rb_error *err)
 {
@@ -231,81 +317,17 @@ rb_status rb_integrator_create(const rb_dyn *d, const double *q0, const double *
         *out = it;
         return RB_OK;
     }
-    it->S = rb_bordered_create(d->nb, d->kd, d->has_hub);
-    it->T = rb_bordered_create(d->nb, d->kd, d->has_hub);
-    it->bq = malloc((size_t)N * sizeof(double));
-    it->bw = malloc((size_t)N * sizeof(double));
-    it->tmp = malloc((size_t)N * sizeof(double));
-    it->ws = rb_dyn_work_create(d);
-    if (!it->S || !it->T || !it->bq || !it->bw || !it->tmp || !it->ws || SUNContext_Create(NULL, &it->ctx) != 0) {
+    if (ida_allocate(it, d)) {
         rb_integrator_destroy(it);
         return rb_error_set(err, RB_ERR_NOMEM, "out of memory (integrator, %d DOFs)", N);
     }
-    it->y = N_VNew_Serial(2 * N, it->ctx);
-    it->yp = N_VNew_Serial(2 * N, it->ctx);
-    it->ida = IDACreate(it->ctx);
-    it->A = mat_new(it->ctx, it);
-    it->LS = SUNLinSolNewEmpty(it->ctx);
-    if (!it->y || !it->yp || !it->ida || !it->A || !it->LS) {
-        rb_integrator_destroy(it);
-        return rb_error_set(err, RB_ERR_NOMEM, "out of memory (integrator, %d DOFs)", N);
-    }
-    it->LS->content = it;
-    it->LS->ops->gettype = ls_type;
-    it->LS->ops->getid = ls_id;
-    it->LS->ops->initialize = ls_init;
-    it->LS->ops->setup = ls_setup;
-    it->LS->ops->solve = ls_solve;
-    it->LS->ops->free = ls_free;
-
+    linear_solver_ops(it);
     double *Y = N_VGetArrayPointer(it->y), *YP = N_VGetArrayPointer(it->yp);
     memcpy(Y, q0, (size_t)N * sizeof *Y);
     memcpy(Y + N, w0, (size_t)N * sizeof *Y);
     memcpy(YP, w0, (size_t)N * sizeof *YP);
     memcpy(YP + N, a0, (size_t)N * sizeof *YP);
-
-    const rb_sim_options *o = &d->o;
-    int flag = IDASetErrHandlerFn(it->ida, silent_errors, it);
-    if (!flag) flag = IDAInit(it->ida, residual, 0.0, it->y, it->yp);
-    if (!flag) flag = IDASetUserData(it->ida, it);
-    /* Absolute tolerances: atol on the coordinates; on the velocities (which only enter the
-       Newton convergence test, see the error-test note below) atol * 1e3 / T with T the beam's
-       time scale sqrt(rho A L^4 / EI). Without that, the roundoff of x_w = cj x_q - b_q
-       (amplified by cj ~ 1/h) stalls Newton at tiny steps on fine meshes. */
-    if (!flag) {
-        N_Vector av = N_VClone(it->y);
-        if (!av) flag = IDA_MEM_FAIL;
-        else {
-            const rb_fe *fe = d->fe;
-            const double T = sqrt(fe->rhoA * pow(fe->L, 4) / fe->EI);
-            double *AV = N_VGetArrayPointer(av);
-            for (int i = 0; i < 2 * N; i++) AV[i] = i < N ? o->atol : o->atol * 1e3 / T;
-            flag = IDASVtolerances(it->ida, o->rtol, av);
-            N_VDestroy(av);
-        }
-    }
-    if (!flag) flag = IDASetLinearSolver(it->ida, it->LS, it->A);
-    if (!flag) flag = IDASetJacFn(it->ida, jacobian);
-    /* BDF orders above 2 are not A-stable: the undamped stiff bending and axial modes (eigenvalues
-       on the imaginary axis) would force tiny steps. BDF2 is A-stable and damps them. */
-    if (!flag) flag = IDASetMaxOrd(it->ida, 2);
-    /* The local error test is applied to the coordinates q only (the velocities are flagged
-       "algebraic" for the test, IDASetSuppressAlg): a point-force pluck gives the highest FE
-       modes velocity amplitudes above any useful atol but negligible displacements; testing
-       q lets BDF2 damp them instead of resolving frequencies of 1e5-1e6 rad/s. */
-    if (!flag) {
-        N_Vector id = N_VClone(it->y);
-        if (!id) flag = IDA_MEM_FAIL;
-        else {
-            double *ID = N_VGetArrayPointer(id);
-            for (int i = 0; i < 2 * N; i++) ID[i] = i < N ? 1.0 : 0.0;
-            flag = IDASetId(it->ida, id);
-            if (!flag) flag = IDASetSuppressAlg(it->ida, SUNTRUE);
-            N_VDestroy(id);
-        }
-    }
-    it->max_steps = o->max_steps > 0 ? o->max_steps : RB_DEFAULT_MAX_STEPS;
-    if (!flag) flag = IDASetMaxNumSteps(it->ida, it->max_steps);
+    const int flag = ida_configure(it, d);
     if (flag) {
         char name[64];
         rb_status st = rb_error_set(err, RB_ERR_SOLVER, "IDA set-up failed: %s (%s)",

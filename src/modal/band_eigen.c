@@ -136,6 +136,95 @@ done:
  * values come out with errors relative to themselves, not to the largest eigenvalue.
  * Returns RB_ERR_RANGE when K is not positive definite (the caller falls back to dsbgvx).
  */
+/* the arrays of one subspace iteration of order n with p trial vectors */
+typedef struct subspace_ws {
+    int n, p;
+    rb_band *C;          /* Cholesky factor of K */
+    double *X, *Y, *MX;  /* n x p, column-major */
+    double *A, *B;       /* p x p reduced matrices */
+    double *th, *old;    /* Ritz values now and one step before */
+} subspace_ws;
+
+static void subspace_free(subspace_ws *w)
+{
+    rb_band_destroy(w->C);
+    free(w->X);
+    free(w->Y);
+    free(w->MX);
+    free(w->A);
+    free(w->B);
+    free(w->th);
+    free(w->old);
+}
+
+static int subspace_alloc(subspace_ws *w, const rb_band *K, int p)
+{
+    const int n = K->n;
+    w->n = n;
+    w->p = p;
+    w->C = rb_band_clone(K);
+    w->X = malloc((size_t)n * p * sizeof *w->X);
+    w->Y = malloc((size_t)n * p * sizeof *w->Y);
+    w->MX = malloc((size_t)n * p * sizeof *w->MX);
+    w->A = malloc((size_t)p * p * sizeof *w->A);
+    w->B = malloc((size_t)p * p * sizeof *w->B);
+    w->th = malloc((size_t)p * sizeof *w->th);
+    w->old = malloc((size_t)p * sizeof *w->old);
+    return w->C && w->X && w->Y && w->MX && w->A && w->B && w->th && w->old ? 0 : -1;
+}
+
+/* one step: Y = K^{-1} M X, Rayleigh-Ritz on span(Y) (th), X = the new Ritz vectors */
+static rb_status ritz_step(subspace_ws *w, const rb_band *M, rb_error *err)
+{
+    const int n = w->n, p = w->p, kd = w->C->kd;
+    double *X = w->X, *Y = w->Y, *MX = w->MX, *A = w->A, *B = w->B;
+    for (int j = 0; j < p; j++) {
+        rb_band_matvec(M, X + (size_t)j * n, MX + (size_t)j * n);
+        memcpy(Y + (size_t)j * n, MX + (size_t)j * n, (size_t)n * sizeof *Y);
+    }
+    if (LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'U', n, kd, p, w->C->ab, kd + 1, Y, n) != 0)
+        return rb_error_set(err, RB_ERR_LAPACK, "dpbtrs failed in subspace iteration");
+    /* A = Y^T M X (= Y^T K Y), B = Y^T M Y (X is reused to hold M Y) */
+    for (int j = 0; j < p; j++) rb_band_matvec(M, Y + (size_t)j * n, X + (size_t)j * n);
+    cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, p, p, n, 1.0, Y, n, MX, n, 0.0, A, p);
+    cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, p, p, n, 1.0, Y, n, X, n, 0.0, B, p);
+    /* symmetrise A (Y^T M X is symmetric only in exact arithmetic) */
+    for (int a = 0; a < p; a++)
+        for (int b = a + 1; b < p; b++) {
+            const double m = 0.5 * (A[(size_t)a * p + b] + A[(size_t)b * p + a]);
+            A[(size_t)a * p + b] = A[(size_t)b * p + a] = m;
+        }
+    if (LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'V', 'U', p, A, p, B, p, w->th) != 0)
+        return rb_error_set(err, RB_ERR_LAPACK, "Rayleigh-Ritz step failed (dsygv)");
+    /* X = Y Q (Ritz vectors, M-orthonormal) */
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, p, p, 1.0, Y, n, A, p, 0.0, X, n);
+    return RB_OK;
+}
+
+/* the Ritz vectors X kept in warm for the next solve (reuse: warm already has the right size) */
+static rb_status keep_warm(rb_subspace *warm, const subspace_ws *w, int reuse, rb_error *err)
+{
+    const int n = w->n, p = w->p;
+    if (!reuse) {
+        free(warm->X);
+        warm->X = malloc((size_t)n * p * sizeof *warm->X);
+        warm->n = warm->X ? n : 0;
+        warm->p = warm->X ? p : 0;
+        if (!warm->X) /* a cold start next time would give other round-off: fail instead */
+            return rb_error_set(err, RB_ERR_NOMEM, "out of memory (subspace warm start, order %d)", n);
+    }
+    memcpy(warm->X, w->X, (size_t)n * p * sizeof *w->X);
+    return RB_OK;
+}
+
+/*
+ * Subspace iteration (Bathe) with the band Cholesky factor of K: Y = K^{-1} M X, then
+ * Rayleigh-Ritz on span(Y) with the reduced matrices Y^T M X (= Y^T K Y, without forming K Y)
+ * and Y^T M Y. Every step is O(n p) for p trial vectors, so the cost grows linearly with the
+ * number of elements (LAPACK's band tridiagonalisation inside dsbgvx is O(n^2)). The Ritz
+ * values come out with errors relative to themselves, not to the largest eigenvalue.
+ * Returns RB_ERR_RANGE when K is not positive definite (the caller falls back to dsbgvx).
+ */
 static rb_status subspace_lowest(const rb_band *K, const rb_band *M, int count, double *lambda,
                                  double *vecs_out, rb_subspace *warm, rb_error *err)
 {
@@ -143,92 +232,46 @@ static rb_status subspace_lowest(const rb_band *K, const rb_band *M, int count, 
     int p = 2 * count > count + 8 ? 2 * count : count + 8;
     if (p > n) p = n;
     const int reuse = warm && warm->X && warm->n == n && warm->p == p;
+    subspace_ws w = {0};
     rb_status st = RB_OK;
-    rb_band *C = rb_band_clone(K);
-    double *X = malloc((size_t)n * p * sizeof *X), *Y = malloc((size_t)n * p * sizeof *Y);
-    double *MX = malloc((size_t)n * p * sizeof *MX);
-    double *A = malloc((size_t)p * p * sizeof *A), *B = malloc((size_t)p * p * sizeof *B);
-    double *th = malloc((size_t)p * sizeof *th), *old = malloc((size_t)p * sizeof *old);
-    if (!C || !X || !Y || !MX || !A || !B || !th || !old) {
+    if (subspace_alloc(&w, K, p)) {
         st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (subspace iteration, order %d)", n);
         goto done;
     }
-    if (LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'U', n, kd, C->ab, kd + 1) != 0) {
+    if (LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'U', n, kd, w.C->ab, kd + 1) != 0) {
         st = RB_ERR_RANGE; /* not positive definite: no message, the caller falls back */
         goto done;
     }
     if (reuse) /* warm start: the Ritz vectors of the previous solve (e.g. the previous speed) */
-        memcpy(X, warm->X, (size_t)n * p * sizeof *X);
+        memcpy(w.X, warm->X, (size_t)n * p * sizeof *w.X);
     else /* smooth, linearly independent deterministic start vectors */
         for (int j = 0; j < p; j++)
             for (int i = 0; i < n; i++)
-                X[(size_t)j * n + i] = sin((j + 0.5) * M_PI * (i + 1.0) / n) + 1e-3 * cos(1.7 * i * (j + 1) + j);
-    for (int k = 0; k < p; k++) old[k] = 0.0;
+                w.X[(size_t)j * n + i] = sin((j + 0.5) * M_PI * (i + 1.0) / n) + 1e-3 * cos(1.7 * i * (j + 1) + j);
+    for (int k = 0; k < p; k++) w.old[k] = 0.0;
     int converged = 0;
     double prev_worst = 1.0;
     for (int it = 0; it < 300 && !converged; it++) {
-        for (int j = 0; j < p; j++) {
-            rb_band_matvec(M, X + (size_t)j * n, MX + (size_t)j * n);
-            memcpy(Y + (size_t)j * n, MX + (size_t)j * n, (size_t)n * sizeof *Y);
-        }
-        if (LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'U', n, kd, p, C->ab, kd + 1, Y, n) != 0) {
-            st = rb_error_set(err, RB_ERR_LAPACK, "dpbtrs failed in subspace iteration");
-            goto done;
-        }
-        /* A = Y^T M X (= Y^T K Y), B = Y^T M Y (X is reused to hold M Y) */
-        for (int j = 0; j < p; j++) rb_band_matvec(M, Y + (size_t)j * n, X + (size_t)j * n);
-        cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, p, p, n, 1.0, Y, n, MX, n, 0.0, A, p);
-        cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, p, p, n, 1.0, Y, n, X, n, 0.0, B, p);
-        /* symmetrise A (Y^T M X is symmetric only in exact arithmetic) */
-        for (int a = 0; a < p; a++)
-            for (int b = a + 1; b < p; b++) {
-                const double m = 0.5 * (A[(size_t)a * p + b] + A[(size_t)b * p + a]);
-                A[(size_t)a * p + b] = A[(size_t)b * p + a] = m;
-            }
-        if (LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'V', 'U', p, A, p, B, p, th) != 0) {
-            st = rb_error_set(err, RB_ERR_LAPACK, "Rayleigh-Ritz step failed (dsygv)");
-            goto done;
-        }
-        /* X = Y Q (Ritz vectors, M-orthonormal) */
-        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, p, p, 1.0, Y, n, A, p, 0.0, X, n);
+        st = ritz_step(&w, M, err);
+        if (st != RB_OK) break;
         double worst = 0.0;
-        for (int k = 0; k < count; k++) worst = fmax(worst, fabs(th[k] - old[k]) / fabs(th[k]));
+        for (int k = 0; k < count; k++) worst = fmax(worst, fabs(w.th[k] - w.old[k]) / fabs(w.th[k]));
         /* converged, or stagnating at the round-off floor of the assembled matrices */
         converged = it > 0 && (worst < 1e-13 || (it > 2 && worst < 1e-9 && worst >= 0.5 * prev_worst));
         prev_worst = worst;
-        memcpy(old, th, (size_t)p * sizeof *old);
+        memcpy(w.old, w.th, (size_t)p * sizeof *w.old);
     }
-    if (!converged) {
+    if (st == RB_OK && !converged)
         st = rb_error_set(err, RB_ERR_NOCONV, "subspace iteration did not converge for %d modes", count);
-        goto done;
-    }
-    memcpy(lambda, th, (size_t)count * sizeof *lambda);
-    if (warm) {
-        if (!reuse) {
-            free(warm->X);
-            warm->X = malloc((size_t)n * p * sizeof *warm->X);
-            warm->n = warm->X ? n : 0;
-            warm->p = warm->X ? p : 0;
-            if (!warm->X) { /* a cold start next time would give other round-off: fail instead */
-                st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (subspace warm start, order %d)", n);
-                goto done;
-            }
-        }
-        if (warm->X) memcpy(warm->X, X, (size_t)n * p * sizeof *X);
-    }
-    if (vecs_out) {
-        memcpy(vecs_out, X, (size_t)count * n * sizeof *X);
+    if (st != RB_OK) goto done;
+    memcpy(lambda, w.th, (size_t)count * sizeof *lambda);
+    if (warm) st = keep_warm(warm, &w, reuse, err);
+    if (st == RB_OK && vecs_out) {
+        memcpy(vecs_out, w.X, (size_t)count * n * sizeof *w.X);
         for (int k = 0; k < count; k++) fix_sign(vecs_out + (size_t)k * n, n);
     }
 done:
-    rb_band_destroy(C);
-    free(X);
-    free(Y);
-    free(MX);
-    free(A);
-    free(B);
-    free(th);
-    free(old);
+    subspace_free(&w);
     return st;
 }
 

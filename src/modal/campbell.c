@@ -101,6 +101,98 @@ static void track(const rb_modal *m, int nt, int size, const double complex *pre
         }
 }
 
+/* the arrays of a sweep over nt tracked modes of shape size `size` (two speeds: sh, br by parity) */
+typedef struct sweep_ws {
+    double complex *sh[2];
+    int *br[2];
+    double *omega, *axial, *mac, *macs, *norms;
+    int *amb, *used_prev;
+    pair *pairs;
+    double complex *wcur;
+} sweep_ws;
+
+static void sweep_free(sweep_ws *w)
+{
+    free(w->sh[0]);
+    free(w->sh[1]);
+    free(w->br[0]);
+    free(w->br[1]);
+    free(w->omega);
+    free(w->axial);
+    free(w->mac);
+    free(w->macs);
+    free(w->amb);
+    free(w->pairs);
+    free(w->wcur);
+    free(w->norms);
+    free(w->used_prev);
+}
+
+static int sweep_alloc(sweep_ws *w, int nt, int size)
+{
+    for (int k = 0; k < 2; k++) {
+        w->sh[k] = malloc((size_t)nt * size * sizeof(double complex));
+        w->br[k] = malloc((size_t)nt * sizeof(int));
+    }
+    w->omega = malloc((size_t)nt * sizeof *w->omega);
+    w->axial = malloc((size_t)nt * sizeof *w->axial);
+    w->mac = malloc((size_t)nt * sizeof *w->mac);
+    w->macs = malloc((size_t)nt * nt * sizeof *w->macs);
+    w->amb = malloc((size_t)nt * sizeof *w->amb);
+    w->pairs = malloc((size_t)nt * nt * sizeof *w->pairs);
+    w->wcur = malloc((size_t)(nt + 1) * size * sizeof *w->wcur);
+    w->norms = malloc((size_t)2 * nt * sizeof *w->norms);
+    w->used_prev = malloc((size_t)nt * sizeof *w->used_prev); /* work array of track() */
+    return w->sh[0] && w->sh[1] && w->br[0] && w->br[1] && w->omega && w->axial && w->mac && w->macs && w->amb &&
+                   w->pairs && w->wcur && w->norms && w->used_prev
+               ? 0
+               : -1;
+}
+
+/* the points of speed index is (modes 1..count) from the tracked modes of parity cur */
+static void store_points(rb_campbell *c, int is, double speed, const sweep_ws *w, int cur)
+{
+    for (int j = 0; j < c->count; j++) {
+        rb_mode_point *q = &c->pt[(size_t)is * c->count + j];
+        q->speed = speed;
+        q->mode = j + 1;
+        q->omega = w->omega[j];
+        q->branch = w->br[cur][j];
+        q->mac = w->mac[j];
+        q->ambiguous = w->amb[j];
+        q->axial_fraction = w->axial[j];
+        q->field = w->axial[j] > 0.5 ? RB_FIELD_AXIAL : RB_FIELD_TRANSVERSE;
+    }
+}
+
+/* the modes at every speed, tracked from one speed to the next, into c */
+static rb_status sweep(rb_campbell *c, rb_modal *m, const double *speeds, int nt, sweep_ws *w,
+                       rb_progress_fn progress, void *user, rb_error *err)
+{
+    const int size = rb_modal_shape_size(m), nspeeds = c->nspeeds;
+    int next_branch = nt + 1;
+    for (int is = 0; is < nspeeds; is++) {
+        const int cur = is & 1, prv = !cur;
+        rb_status st = rb_modal_solve_complex(m, speeds[is], nt, w->omega, w->axial, w->sh[cur], err);
+        if (st != RB_OK) return st;
+        if (is == 0) {
+            for (int j = 0; j < nt; j++) {
+                w->br[cur][j] = j + 1;
+                w->mac[j] = 1.0;
+                w->amb[j] = 0;
+            }
+        } else {
+            track(m, nt, size, w->sh[prv], w->br[prv], w->sh[cur], w->br[cur], w->mac, w->amb, &next_branch,
+                  w->pairs, w->macs, w->wcur, w->norms, w->used_prev);
+        }
+        store_points(c, is, speeds[is], w, cur);
+        if (c->shapes) rb_campbell_store_shapes(c, m, is, w->sh[cur]);
+        if (progress && progress(user, (double)(is + 1) / nspeeds))
+            return rb_error_set(err, RB_ERR_CANCELLED, "Campbell sweep cancelled at speed %d of %d", is + 1, nspeeds);
+    }
+    return RB_OK;
+}
+
 static rb_status compute(const rb_params *p, const rb_modal_options *o, const double *speeds,
                          int nspeeds, rb_progress_fn progress, void *user, int keep_shapes,
                          rb_campbell **out, rb_error *err)
@@ -119,76 +211,20 @@ static rb_status compute(const rb_params *p, const rb_modal_options *o, const do
     const int count = o->count;
     int nt = count + RB_TRACK_EXTRA;
     if (nt > rb_modal_max_modes(m)) nt = rb_modal_max_modes(m);
-    const int size = rb_modal_shape_size(m);
-
     rb_campbell *c = calloc(1, sizeof *c);
-    double complex *sh[2] = {malloc((size_t)nt * size * sizeof(double complex)),
-                             malloc((size_t)nt * size * sizeof(double complex))};
-    int *br[2] = {malloc((size_t)nt * sizeof(int)), malloc((size_t)nt * sizeof(int))};
-    double *omega = malloc((size_t)nt * sizeof *omega), *axial = malloc((size_t)nt * sizeof *axial);
-    double *mac = malloc((size_t)nt * sizeof *mac), *macs = malloc((size_t)nt * nt * sizeof *macs);
-    int *amb = malloc((size_t)nt * sizeof *amb);
-    pair *pairs = malloc((size_t)nt * nt * sizeof *pairs);
-    double complex *wcur = malloc((size_t)(nt + 1) * size * sizeof *wcur);
-    double *norms = malloc((size_t)2 * nt * sizeof *norms);
-    int *used_prev = malloc((size_t)nt * sizeof *used_prev); /* work array of track() */
+    sweep_ws w = {0};
     if (c) c->pt = malloc((size_t)nspeeds * count * sizeof *c->pt);
-    if (!c || !c->pt || !sh[0] || !sh[1] || !br[0] || !br[1] || !omega || !axial || !mac || !macs ||
-        !amb || !pairs || !wcur || !norms || !used_prev) {
+    if (!c || !c->pt || sweep_alloc(&w, nt, rb_modal_shape_size(m)))
         st = rb_error_set(err, RB_ERR_NOMEM, "out of memory (Campbell diagram, %d speeds)", nspeeds);
-        goto done;
+    if (st == RB_OK) {
+        c->nspeeds = nspeeds;
+        c->count = count;
+        c->p = *p;
+        c->o = *o;
+        if (keep_shapes) st = rb_campbell_alloc_shapes(c, m, err);
     }
-    c->nspeeds = nspeeds;
-    c->count = count;
-    c->p = *p;
-    c->o = *o;
-    if (keep_shapes && (st = rb_campbell_alloc_shapes(c, m, err)) != RB_OK) goto done;
-    int next_branch = nt + 1;
-    for (int is = 0; is < nspeeds; is++) {
-        const int cur = is & 1, prv = !cur;
-        st = rb_modal_solve_complex(m, speeds[is], nt, omega, axial, sh[cur], err);
-        if (st != RB_OK) goto done;
-        if (is == 0) {
-            for (int j = 0; j < nt; j++) {
-                br[cur][j] = j + 1;
-                mac[j] = 1.0;
-                amb[j] = 0;
-            }
-        } else {
-            track(m, nt, size, sh[prv], br[prv], sh[cur], br[cur], mac, amb, &next_branch, pairs, macs, wcur,
-                  norms, used_prev);
-        }
-        for (int j = 0; j < count; j++) {
-            rb_mode_point *q = &c->pt[(size_t)is * count + j];
-            q->speed = speeds[is];
-            q->mode = j + 1;
-            q->omega = omega[j];
-            q->branch = br[cur][j];
-            q->mac = mac[j];
-            q->ambiguous = amb[j];
-            q->axial_fraction = axial[j];
-            q->field = axial[j] > 0.5 ? RB_FIELD_AXIAL : RB_FIELD_TRANSVERSE;
-        }
-        if (c->shapes) rb_campbell_store_shapes(c, m, is, sh[cur]);
-        if (progress && progress(user, (double)(is + 1) / nspeeds)) {
-            st = rb_error_set(err, RB_ERR_CANCELLED, "Campbell sweep cancelled at speed %d of %d", is + 1, nspeeds);
-            goto done;
-        }
-    }
-done:
-    free(sh[0]);
-    free(sh[1]);
-    free(br[0]);
-    free(br[1]);
-    free(omega);
-    free(axial);
-    free(mac);
-    free(macs);
-    free(amb);
-    free(pairs);
-    free(wcur);
-    free(norms);
-    free(used_prev);
+    if (st == RB_OK) st = sweep(c, m, speeds, nt, &w, progress, user, err);
+    sweep_free(&w);
     rb_modal_destroy(m);
     if (st != RB_OK) {
         rb_campbell_destroy(c);
