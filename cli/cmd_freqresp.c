@@ -126,16 +126,24 @@ static int parse_range(const char *text, const char *c1, const char *c2, int log
     return 0;
 }
 
+/* The item p[0..len-1] of a comma-separated list into buf[size] as a string; 0, or -1 when it is
+   empty or too long. */
+static int take_item(const char *p, size_t len, char *buf, size_t size)
+{
+    if (len == 0 || len >= size) return -1;
+    memcpy(buf, p, len);
+    buf[len] = '\0';
+    return 0;
+}
+
 /* The list item p[0..len-1] as the frequency after the m in w; 0, or -1 with the reason */
 static int list_item(const char *p, size_t len, const double *w, int m, double *x, char *why, size_t whysz)
 {
     char item[64];
-    if (len == 0 || len >= sizeof item) {
+    if (take_item(p, len, item, sizeof item) != 0) {
         snprintf(why, whysz, "an empty or overlong item in the list");
         return -1;
     }
-    memcpy(item, p, len);
-    item[len] = '\0';
     if (args_parse_double(item, x) != 0 || *x < 0) {
         snprintf(why, whysz, "'%s' is not a frequency >= 0", item);
         return -1;
@@ -204,12 +212,10 @@ static int parse_names(const char *text, int (*index)(const char *), int max, in
         const char *e = strchr(p, ',');
         size_t len = e ? (size_t)(e - p) : strlen(p);
         char name[64];
-        if (len == 0 || len >= sizeof name) {
+        if (take_item(p, len, name, sizeof name) != 0) {
             snprintf(why, whysz, "an empty or overlong name");
             return -1;
         }
-        memcpy(name, p, len);
-        name[len] = '\0';
         const int k = index(name);
         if (k < 0) {
             snprintf(why, whysz, "unknown name '%s'", name);

@@ -29,6 +29,7 @@
 #include "outputs.h"
 #include "cli.h"
 #include "cmdline.h"
+#include "job.h"
 #include "csv.h"
 #include "model_args.h"
 #include "progress.h"
@@ -1078,7 +1079,7 @@ static int check_keys(const sweep_args *a)
 
 /* Rank 0 before the study: the model file and --set list once (their mistakes are the study's,
  * not each case's), the varied keys, the output file. Returns -1 (go on) or an exit status. */
-static int prepare(const sweep_args *a, outputs *outs, atomic_file **file, FILE **out)
+static int prepare(const sweep_args *a, job *j, atomic_file **file, FILE **out)
 {
     int rc;
     {
@@ -1090,7 +1091,7 @@ static int prepare(const sweep_args *a, outputs *outs, atomic_file **file, FILE 
         for (int s = 0; st == RB_OK && s < a->cmd.sets.n; s++)
             st = rb_model_set(model, a->cmd.sets.item[s], &err);
         if (st == RB_OK)
-            outputs_input_tables(outs, model); /* the tables the model file names are inputs too */
+            job_inputs_of(j, model); /* the tables the model file names are inputs too */
         rb_model_destroy(model);
         if (st != RB_OK)
             return cli_fail_lib(st, &err);
@@ -1098,13 +1099,11 @@ static int prepare(const sweep_args *a, outputs *outs, atomic_file **file, FILE 
     if ((rc = check_keys(a)) != 0)
         return rc;
     *out = stdout;
-    outputs_input(outs, "the model file", a->cmd.model_path);
-    outputs_input_sets(outs, a->cmd.sets.item, a->cmd.sets.n);
     if (a->output && strcmp(a->output, "-") != 0) {
         char *partial = outputs_partial_name(a->output, 0);
         if (!partial)
             return cli_fail("out of memory");
-        *file = outputs_open(outs, "-o", a->output, partial, &rc);
+        *file = job_open(j, "-o", a->output, partial, &rc);
         free(partial);
         if (!*file)
             return rc;
@@ -1185,7 +1184,7 @@ static char *format_block(const sweep_args *a, long first, long count, const cas
 
 /* One rank's study: its outputs (rank 0), its rows and messages. */
 typedef struct sweep_state {
-    outputs outs;
+    job j;             /* rank 0: the inputs and the output */
     atomic_file *file; /* rank 0, -o FILE */
     FILE *out;         /* rank 0: where the rows go */
     study_progress sp;
@@ -1203,7 +1202,7 @@ typedef struct sweep_state {
 static int agree_start(sweep_args *a, const sweep_comm *comm, sweep_state *st, int status)
 {
     if (status < 0 && st->root)
-        status = prepare(a, &st->outs, &st->file, &st->out);
+        status = prepare(a, &st->j, &st->file, &st->out);
     if (status < 0 && (!(st->rows = calloc((size_t)a->threads * BLOCK_PER_THREAD, sizeof *st->rows)) ||
                        (!st->root && !(st->sender = sweep_sender_create(comm)))))
         status = cli_fail("out of memory");
@@ -1317,7 +1316,7 @@ static int finish_root(const sweep_args *a, const sweep_comm *comm, sweep_state 
     if (ferror(st->out) || (!st->file && fflush(stdout) != 0))
         write_failed = 1;
     if (st->file) {
-        rc = outputs_commit(&st->outs);
+        rc = outputs_commit(&st->j.out);
         st->file = NULL;
     } else if (write_failed) {
         rc = cli_fail("cannot write to standard output: %s", strerror(errno ? errno : EIO));
@@ -1348,7 +1347,7 @@ static int sweep(sweep_args *a, const sweep_comm *comm, int status)
     memset(&st, 0, sizeof st);
     st.root = comm->rank == 0;
     clock_gettime(CLOCK_MONOTONIC, &t0);
-    outputs_init(&st.outs, "sweep");
+    (void)job_start(&st.j, "sweep", &a->cmd, 0); /* the model of each case is loaded by the case */
     /* From the start, so that a signal during the set-up also keeps the (empty) FILE.partial
      * instead of killing the process; with MPI ranks the launcher's signal handling stays. */
     if (comm->size == 1)
@@ -1359,7 +1358,7 @@ static int sweep(sweep_args *a, const sweep_comm *comm, int status)
         rc = CLI_EXIT_OK;
         if (st.root && atomic_file_interrupted()) {
             progress_end(&st.sp.bar);
-            rc = keep_interrupted(a, &st.outs, st.file, st.out, st.written);
+            rc = keep_interrupted(a, &st.j.out, st.file, st.out, st.written);
             st.file = NULL;
         } else if (st.root) {
             rc = finish_root(a, comm, &st, &t0);
@@ -1367,7 +1366,7 @@ static int sweep(sweep_args *a, const sweep_comm *comm, int status)
         sweep_comm_bcast_int(comm, &rc); /* every rank exits with rank 0's status */
     }
     sweep_sender_destroy(st.sender);
-    outputs_abort(&st.outs);
+    job_end(&st.j, rc);
     free(st.rows);
     free(st.inbox);
     return rc;
