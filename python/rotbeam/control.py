@@ -108,15 +108,8 @@ class Plant:
                 f"outputs {self.outputs}>")
 
 
-def linearize(model):
-    """Linearises the plant about the steady spin at motion.speed with the hub free
-    (rb_plant_create). Inputs: hub torque, piezo moment at ppf.patch_length [N m];
-    outputs: tip deflection [m], piezo sensor [rad], root torque [N m]; states: the
-    generalized coordinates, then their rates."""
-    p, o = _model(model, "linearize")
-    h, err = ctypes.c_void_p(), _lib.rb_error()
-    check(_lib.rb_plant_create(ctypes.byref(p), ctypes.byref(o), ctypes.byref(h),
-                                  ctypes.byref(err)), err)
+def _plant_from_handle(h, speed):
+    """The Plant held by the rb_plant handle h (destroyed here, also on an error)."""
     try:
         nx, nu, ny = ctypes.c_int(), ctypes.c_int(), ctypes.c_int()
         _lib.rb_plant_size(h, ctypes.byref(nx), ctypes.byref(nu), ctypes.byref(ny))
@@ -132,7 +125,19 @@ def linearize(model):
         _lib.rb_plant_destroy(h)
     return Plant(states=states, inputs=[_lib.text(_lib.rb_plant_input_name(i)) for i in range(nu)],
                  outputs=[_lib.text(_lib.rb_plant_output_name(i)) for i in range(ny)],
-                 speed=o.speed, **mats)
+                 speed=speed, **mats)
+
+
+def linearize(model):
+    """Linearises the plant about the steady spin at motion.speed with the hub free
+    (rb_plant_create). Inputs: hub torque, piezo moment at ppf.patch_length [N m];
+    outputs: tip deflection [m], piezo sensor [rad], root torque [N m]; states: the
+    generalized coordinates, then their rates."""
+    p, o = _model(model, "linearize")
+    h, err = ctypes.c_void_p(), _lib.rb_error()
+    check(_lib.rb_plant_create(ctypes.byref(p), ctypes.byref(o), ctypes.byref(h),
+                                  ctypes.byref(err)), err)
+    return _plant_from_handle(h, o.speed)
 
 
 # ---- tuning ------------------------------------------------------------------------------------

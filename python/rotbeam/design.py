@@ -6,8 +6,8 @@ import numpy as np
 
 from . import _lib
 from ._util import float_vector, integer
-from .control import Plant, _model
-from .errors import check, error_for
+from .control import _model, _plant_from_handle
+from .errors import check
 
 LOOPS = ("open", "closed")
 
@@ -83,19 +83,4 @@ def reduce(model, modes, static_correction=False):
     h, err = ctypes.c_void_p(), _lib.rb_error()
     check(_lib.rb_plant_reduce(ctypes.byref(p), ctypes.byref(o), k, int(static_correction), ctypes.byref(h),
                                ctypes.byref(err)), err)
-    try:
-        nx, nu, ny = ctypes.c_int(), ctypes.c_int(), ctypes.c_int()
-        _lib.rb_plant_size(h, ctypes.byref(nx), ctypes.byref(nu), ctypes.byref(ny))
-        nx, nu, ny = nx.value, nu.value, ny.value
-        mats = {}
-        for which, shape in (("A", (nx, nx)), ("B", (nx, nu)), ("C", (ny, nx)), ("D", (ny, nu))):
-            ptr = _lib.rb_plant_matrix(h, which.encode())
-            if not ptr:
-                raise error_for(-2, None)
-            mats[which] = np.ctypeslib.as_array(ptr, shape=shape).copy()
-        states = [_lib.text(_lib.rb_plant_state_name(h, i)) for i in range(nx)]
-    finally:
-        _lib.rb_plant_destroy(h)
-    return Plant(states=states, inputs=[_lib.text(_lib.rb_plant_input_name(i)) for i in range(nu)],
-                 outputs=[_lib.text(_lib.rb_plant_output_name(i)) for i in range(ny)],
-                 speed=o.speed, **mats)
+    return _plant_from_handle(h, o.speed)
