@@ -45,6 +45,7 @@
 
 #include "dynamics/dynamics.h"
 #include "fe/assembly.h"
+#include "kane_case.h"
 #include "rotbeam.h"
 
 #define NOUT 201 /* output rows: 0, 0.1, ..., 20 s */
@@ -67,37 +68,6 @@ static double now(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-/* ---- the benchmark case (bench_sim's kane() and kane_options()) ----------------------------- */
-static rb_params kane(int n)
-{
-    rb_params p;
-    rb_params_default(&p);
-    p.beam.length = 10.0;
-    p.beam.density = 3000.0;
-    p.beam.area = 4e-4;
-    p.beam.youngs_modulus = 7e10;
-    p.beam.second_moment = 2e-7;
-    p.hub.radius = 0.0;
-    p.elements = n;
-    return p;
-}
-
-static rb_sim_options kane_options(rb_solver_method m, double rtol, double atol)
-{
-    rb_sim_options o;
-    rb_sim_options_default(&o);
-    o.model = RB_MODEL_FULL;
-    o.profile = RB_MOTION_SPINUP;
-    o.speed = 6.0;
-    o.spinup_time = 15.0;
-    o.duration = 20.0;
-    o.step = 0.1;
-    o.rtol = rtol;
-    o.atol = atol;
-    o.method = m;
-    return o;
 }
 
 typedef struct series {

@@ -22,6 +22,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "kane_case.h"
 #include "rotbeam.h"
 
 #define MAXROWS 1024
@@ -50,36 +51,6 @@ static int ignore(void *user, const rb_sample *s)
     (void)user;
     (void)s;
     return 0;
-}
-
-static rb_params kane(int n)
-{
-    rb_params p;
-    rb_params_default(&p);
-    p.beam.length = 10.0;
-    p.beam.density = 3000.0;
-    p.beam.area = 4e-4; /* rho A = 1.2 kg/m, EA = 2.8e7 N */
-    p.beam.youngs_modulus = 7e10;
-    p.beam.second_moment = 2e-7; /* EI = 1.4e4 N m^2 */
-    p.hub.radius = 0.0;
-    p.elements = n;
-    return p;
-}
-
-static rb_sim_options kane_options(rb_solver_method m, double rtol, double atol)
-{
-    rb_sim_options o;
-    rb_sim_options_default(&o);
-    o.model = RB_MODEL_FULL;
-    o.profile = RB_MOTION_SPINUP;
-    o.speed = 6.0;
-    o.spinup_time = 15.0;
-    o.duration = 20.0;
-    o.step = 0.1;
-    o.rtol = rtol;
-    o.atol = atol;
-    o.method = m;
-    return o;
 }
 
 /* one run; sr == NULL: no output callback. Returns 0, or 1 after printing why it failed. */
