@@ -205,21 +205,3 @@ char *outputs_partial_name(const char *path, int keep_extension)
                  path + stem);
     return name;
 }
-
-int outputs_refuse_model_inputs(const char *command, const char *option, const char *path, const char *model_path,
-                                const rb_model *m)
-{
-    struct stat so, si;
-    if (!path || stat(path, &so) != 0) return 0; /* not there yet: cannot be an input */
-    outputs o;
-    outputs_init(&o, command);
-    outputs_input(&o, "the model file", model_path);
-    outputs_input_tables(&o, m);
-    int rc = 0;
-    for (int k = 0; k < o.ninputs && !rc; k++)
-        if (stat(o.input[k], &si) == 0 && si.st_dev == so.st_dev && si.st_ino == so.st_ino)
-            rc = cli_usage_error(command, "%s '%s' is %s '%s': an input is never overwritten", option, path,
-                                 o.input_what[k], o.input[k]);
-    outputs_abort(&o);
-    return rc;
-}

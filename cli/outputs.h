@@ -67,14 +67,6 @@ void outputs_input_tables(outputs *o, const rb_model *m);
 atomic_file *outputs_open(outputs *o, const char *option, const char *path, const char *partial,
                           int *rc);
 
-/** For the commands that open their outputs with atomic_file_open themselves, before the work:
- * reports (as `command`) and returns CLI_EXIT_USAGE when `path`, given with `option`, is (by device
- * and inode, symbolic links followed) the model file or a table the loaded model m read
- * (outputs_input_tables; m NULL: the model file only); 0 when path is NULL, does not exist yet or
- * is none of them. */
-int outputs_refuse_model_inputs(const char *command, const char *option, const char *path, const char *model_path,
-                                const rb_model *m);
-
 /** Commits every open output, all or none (see above). Returns 0, or CLI_EXIT_FAILURE with the
  * reason reported. */
 int outputs_commit(outputs *o);
