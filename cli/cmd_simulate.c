@@ -200,26 +200,20 @@ static int validate(sim_args *a)
 
 /* ---- the run ------------------------------------------------------------------------------ */
 
-/* A CSV field; + 0.0 turns -0 into 0. */
-#define FIELD(i, x) csv_double(c[i], (x) + 0.0)
-
 /* rb_sample_fn: one CSV row; flushed every FLUSH_EVERY seconds. Non-zero stops the run. */
 static int on_sample(void *user, const rb_sample *s)
 {
     row_writer *w = user;
-    char c[15][CSV_DOUBLE_SIZE];
+    const double x[15] = {rb_sim_output_time(s->t, w->step), s->tip_deflection, s->tip_axial, s->hub_angle,
+                          s->hub_speed, s->hub_acceleration, s->hub_torque, s->root_shear, s->root_moment,
+                          s->energy, s->angular_momentum, s->ppf_moment, s->filter_state, s->mef_torque,
+                          s->root_torque};
     struct timespec now;
 
     if (atomic_file_interrupted())
         return 1;
     errno = 0;
-    if (fprintf(w->out, "%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n",
-                FIELD(0, rb_sim_output_time(s->t, w->step)), FIELD(1, s->tip_deflection),
-                FIELD(2, s->tip_axial), FIELD(3, s->hub_angle), FIELD(4, s->hub_speed),
-                FIELD(5, s->hub_acceleration), FIELD(6, s->hub_torque), FIELD(7, s->root_shear),
-                FIELD(8, s->root_moment), FIELD(9, s->energy), FIELD(10, s->angular_momentum),
-                FIELD(11, s->ppf_moment), FIELD(12, s->filter_state),
-                FIELD(13, s->mef_torque), FIELD(14, s->root_torque)) < 0) {
+    if (csv_write_row(w->out, x, 15) != 0) {
         w->write_errno = errno ? errno : EIO;
         return 1;
     }
@@ -240,7 +234,6 @@ static int on_sample(void *user, const rb_sample *s)
     }
     return 0;
 }
-#undef FIELD
 
 /* rb_progress_fn: the fraction t/duration, to the bar once the run has taken a while. */
 static int on_progress(void *user, double fraction)

@@ -254,3 +254,17 @@ const char *csv_double(char buf[CSV_DOUBLE_SIZE], double x)
         slow(buf, x, p0);
     return buf;
 }
+
+int csv_write_row(FILE *out, const double *x, int n)
+{
+    char row[CSV_ROW_MAX * CSV_DOUBLE_SIZE], *p = row;
+    if (!out || !x || n < 1 || n > CSV_ROW_MAX)
+        return -1;
+    for (int i = 0; i < n; i++) {
+        csv_double(p, x[i] + 0.0); /* + 0.0 turns -0 into 0 */
+        p += strlen(p);
+        *p++ = i + 1 < n ? ',' : '\n';
+    }
+    const size_t len = (size_t)(p - row);
+    return fwrite(row, 1, len, out) == len ? 0 : -1;
+}

@@ -1,6 +1,7 @@
 /* csv.h — number formatting for the CSV files the tool writes. */
 #ifndef ROTBEAM_CLI_CSV_H
 #define ROTBEAM_CLI_CSV_H
+#include <stdio.h>
 
 /** Room for any double formatted by csv_double. */
 #define CSV_DOUBLE_SIZE 32
@@ -13,5 +14,14 @@
  * cheaper (measured) than trying %.15g ... %.17g with strtod (see csv.c). Returns buf.
  */
 const char *csv_double(char buf[CSV_DOUBLE_SIZE], double x);
+
+/** Most values csv_write_row takes. */
+#define CSV_ROW_MAX 64
+/**
+ * One CSV row: the n values (1 <= n <= CSV_ROW_MAX) as csv_double writes them (-0 as 0),
+ * comma-separated, and a newline, with one fwrite. 0, or -1 when n is out of range or the
+ * write failed (errno from the stream).
+ */
+int csv_write_row(FILE *out, const double *x, int n);
 
 #endif

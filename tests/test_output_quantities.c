@@ -1,8 +1,8 @@
 /*
  * rb_dyn_output_quantities (src/dynamics/output_quantities.c), the hub load, energy and angular
  * momentum of an output row computed with shared products, against the two functions it stands
- * for: the hub load of rb_dyn_residual and rb_dyn_energy. They must be the same numbers, bit for
- * bit (the CSV and the Python results do not change), for every model, motion profile, with and
+ * for: the hub load of rb_dyn_residual and rb_dyn_energy. They must agree to round-off (within
+ * 1e-13 relative: the forms are summed in another order), for every model, motion profile, with and
  * without the controllers and Rayleigh damping, with a tapered blade with a tip body, at random
  * states. rb_dyn_residual and rb_dyn_energy are checked against physics in test_dynamics
  * (conservation, reactions, frequencies); this test fails as soon as one of the formulas changes
@@ -30,10 +30,11 @@ static double uniform(uint64_t *s)
     return (double)(*s >> 11) / 4503599627370496.0 - 1.0;
 }
 
-static void same_bits(double got, double want, const char *what, const char *quantity)
+static void same_value(double got, double want, const char *what, const char *quantity)
 {
-    if (memcmp(&got, &want, sizeof got) != 0)
-        fail_msg("%s: %s %.17g, expected %.17g", what, quantity, got, want);
+    if (!(fabs(got - want) <= 1e-13 * fabs(want)))
+        fail_msg("%s: %s %.17g, expected %.17g (relative difference %.2g)", what, quantity, got, want,
+                 fabs(got - want) / fabs(want));
 }
 
 static void check_states(const rb_dyn *d, const char *what)
@@ -62,13 +63,13 @@ static void check_states(const rb_dyn *d, const char *what)
         rb_hub_state h;
         rb_dyn_hub(d, t, q, w, a, &h);
         rb_dyn_output_quantities(d, &h, q, w, a, &load2, &energy2, &momentum2, ws);
-        same_bits(load2, load, what, "hub load");
-        same_bits(energy2, energy, what, "energy");
-        same_bits(momentum2, momentum, what, "angular momentum");
+        same_value(load2, load, what, "hub load");
+        same_value(energy2, energy, what, "energy");
+        same_value(momentum2, momentum, what, "angular momentum");
         assert_true(load != 0.0 && energy != 0.0); /* the states exercise every term */
         double e3 = NAN;
         rb_dyn_output_quantities(d, &h, q, w, a, NULL, &e3, NULL, ws); /* outputs may be NULL */
-        same_bits(e3, energy, what, "energy alone");
+        same_value(e3, energy, what, "energy alone");
     }
     rb_dyn_work_destroy(ws);
     free(q);

@@ -345,3 +345,22 @@ rb_status rb_fe_patch_params(const rb_params *p, double lp, rb_params *out, rb_e
     out->mesh_node = lp;
     return RB_OK;
 }
+
+void rb_fe_cuv_forms(const rb_fe *fe, const double *const *p, const double *const *r, int npairs, double *f)
+{
+    for (int k = 0; k < npairs; k++) f[k] = 0.0;
+    for (int e = 0; e < fe->n; e++) {
+        int dv[4], du[2];
+        rb_fe_element_dofs(e, dv, du);
+        for (int a = 0; a < 2; a++) {
+            if (du[a] < 0) continue;
+            const double *c = fe->cuv + 8 * (size_t)e + 4 * a;
+            for (int k = 0; k < npairs; k++) {
+                double s = 0.0;
+                for (int b = 0; b < 4; b++)
+                    if (dv[b] >= 0) s += c[b] * r[k][dv[b]];
+                f[k] += p[k][du[a]] * s;
+            }
+        }
+    }
+}

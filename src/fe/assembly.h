@@ -72,5 +72,8 @@ void rb_fe_element_dofs(int e, int dv[4], int du[2]);
 void rb_fe_cuv_apply(const rb_fe *fe, const double *v, double *out_u);
 /** out_v = C_vu u = C_uv^T u  (length nv). */
 void rb_fe_cvu_apply(const rb_fe *fe, const double *u, double *out_v);
+/** The bilinear forms f[k] = p[k]^T C_uv r[k], k < npairs (p[k] of length nu, r[k] of nv), in
+ *  one pass over the elements. */
+void rb_fe_cuv_forms(const rb_fe *fe, const double *const *p, const double *const *r, int npairs, double *f);
 
 #endif

@@ -83,6 +83,42 @@ void rb_band_matvec(const rb_band *b, const double *x, double *y)
     }
 }
 
+/* Column j of the upper band: A(i, j) for i0 <= i <= j at col[i] (see rb_band_matvec). */
+static const double *band_column(const rb_band *b, int j)
+{
+    return b->ab + (size_t)j * (size_t)(b->kd + 1) + b->kd - j;
+}
+
+int rb_band_forms3(const rb_band *A, const rb_band *B, const rb_band *C, const double *x, const double *y,
+                   double f[4])
+{
+    if (A->n != B->n || A->n != C->n || A->kd != B->kd || A->kd != C->kd)
+        return -1;
+    const int n = A->n, kd = A->kd;
+    double xax = 0.0, yax = 0.0, yby = 0.0, xcx = 0.0; /* off-diagonal sums (counted twice) */
+    double dxax = 0.0, dyax = 0.0, dyby = 0.0, dxcx = 0.0;
+    for (int j = 0; j < n; j++) {
+        const double *a = band_column(A, j), *b = band_column(B, j), *c = band_column(C, j);
+        const int i0 = j - kd > 0 ? j - kd : 0;
+        const double xj = x[j], yj = y[j];
+        dxax += a[j] * xj * xj;
+        dyax += a[j] * yj * xj;
+        dyby += b[j] * yj * yj;
+        dxcx += c[j] * xj * xj;
+        for (int i = i0; i < j; i++) {
+            xax += a[i] * x[i] * xj;
+            yax += a[i] * (y[i] * xj + yj * x[i]);
+            yby += b[i] * y[i] * yj;
+            xcx += c[i] * x[i] * xj;
+        }
+    }
+    f[0] = dxax + 2.0 * xax;
+    f[1] = dyax + yax;
+    f[2] = dyby + 2.0 * yby;
+    f[3] = dxcx + 2.0 * xcx;
+    return 0;
+}
+
 double rb_band_dot(const rb_band *b, const double *x, const double *y)
 {
     const int n = b->n, kd = b->kd;

@@ -40,6 +40,14 @@ static inline double rb_vec_dot(const double *x, const double *y, int n)
 double rb_band_dot(const rb_band *b, const double *x, const double *y);
 
 /**
+ * Four quadratic and bilinear forms of three symmetric bands of one shape, in one pass over
+ * their upper triangles: f[0] = x^T A x, f[1] = y^T A x, f[2] = y^T B y, f[3] = x^T C x.
+ * Returns -1 (f untouched) when the shapes differ.
+ */
+int rb_band_forms3(const rb_band *A, const rb_band *B, const rb_band *C, const double *x, const double *y,
+                   double f[4]);
+
+/**
  * Scatters a symmetric element matrix ke (nd x nd, row-major) into the band. dof[a] is the
  * global index of local DOF a, or -1 for a constrained DOF (dropped).
  */
