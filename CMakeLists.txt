@@ -87,6 +87,8 @@ endforeach()
 list(REMOVE_ITEM ROTBEAM_CLI_SOURCES ${ROTBEAM_PLOT_MODULE_SOURCES} ${PROJECT_SOURCE_DIR}/cli/mpi_module.c
      ${PROJECT_SOURCE_DIR}/cli/mat_module.c ${PROJECT_SOURCE_DIR}/cli/module_id.c)
 add_executable(rotbeam_cli ${ROTBEAM_CLI_SOURCES} $<TARGET_OBJECTS:rotbeam_objects>)
+# cli/csv.c rounds with llrintl: one x87 fistp instead of a libm call when it need not set errno
+set_source_files_properties(${PROJECT_SOURCE_DIR}/cli/csv.c PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 set_target_properties(rotbeam_cli PROPERTIES OUTPUT_NAME rotbeam ENABLE_EXPORTS ON)
 target_compile_definitions(rotbeam_cli PRIVATE _DEFAULT_SOURCE)
 target_compile_options(rotbeam_cli PRIVATE ${ROTBEAM_WARN})

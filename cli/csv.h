@@ -10,7 +10,7 @@
  * The shortest decimal text that reads back as exactly x (of those, the one nearest to x):
  * full precision without binary noise (0.3 prints as "0.3", not "0.29999999999999999"), in
  * printf's %g layout at 15, 16 or 17 digits (%.15g whenever 15 digits or fewer suffice; a
- * subnormal number at its own digits). "nan", "inf", "-inf" for non-finite values. 4-14 times
+ * subnormal number at its own digits). "nan", "inf", "-inf" for non-finite values. Much
  * cheaper (measured) than trying %.15g ... %.17g with strtod (see csv.c). Returns buf.
  */
 const char *csv_double(char buf[CSV_DOUBLE_SIZE], double x);
