@@ -17,6 +17,11 @@ add_dependencies(bench_sweep rotbeam_cli)
 # bench_sim times the CLI process against the library (issue 10: CLI overhead).
 target_compile_definitions(bench_sim PRIVATE ROTBEAM_CLI="$<TARGET_FILE:rotbeam_cli>")
 add_dependencies(bench_sim rotbeam_cli)
+# ... and formats rows with the CLI's own csv_write_row (the CLI's cost split into its parts).
+target_sources(bench_sim PRIVATE ${PROJECT_SOURCE_DIR}/cli/csv.c)
+target_include_directories(bench_sim PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/cli/csv.c DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                            PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 # bench_arkode (issue 10): SUNDIALS ARKODE's ESDIRK methods against Radau on rotbeam's own residual
 # (internal headers from src/, the static library's internal functions).
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS arkode nvecserial sunmatrixband sunlinsolband)

@@ -376,21 +376,109 @@ static void cli_overhead(void)
 #include <fcntl.h>
 #include <sys/wait.h>
 
+#include "csv.h"
+
+/* One CLI run as a child process (fork + exec, no shell, stdout to /dev/null, stderr to `err`):
+   its wall time, and the library's own time from its report ("..., 3.4 ms integrating", which
+   includes the row callback). 0, or -1 when it failed. */
+static int cli_run(const char *const *args, const char *err, double *wall, double *lib)
+{
+    char *argv[12] = {(char *)ROTBEAM_CLI}, line[512];
+    for (int k = 0; args[k] && k < 10; k++) argv[k + 1] = (char *)args[k];
+    const double t0 = now();
+    const pid_t pid = fork();
+    if (pid == 0) {
+        const int e = open(err, O_WRONLY | O_CREAT | O_TRUNC, 0600), o = open("/dev/null", O_WRONLY);
+        if (e < 0 || o < 0 || dup2(e, 2) < 0 || dup2(o, 1) < 0) _exit(126);
+        execv(ROTBEAM_CLI, argv);
+        _exit(127);
+    }
+    int status = 0;
+    if (pid < 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+    *wall = now() - t0;
+    *lib = NAN;
+    FILE *e = fopen(err, "r");
+    while (e && fgets(line, sizeof line, e)) {
+        const char *end = strstr(line, " ms integrating"), *num = end;
+        while (num && num > line && num[-1] != ' ') num--;
+        if (end) *lib = 1e-3 * strtod(num, NULL);
+    }
+    if (e) fclose(e);
+    return 0;
+}
+
+/* rb_sample_fn: the CLI's row (cli/cmd_simulate.c) formatted by csv_write_row into `user`. */
+static int format_row(void *user, const rb_sample *s)
+{
+    const double x[15] = {s->t, s->tip_deflection, s->tip_axial, s->hub_angle, s->hub_speed, s->hub_acceleration,
+                          s->hub_torque, s->root_shear, s->root_moment, s->energy, s->angular_momentum,
+                          s->ppf_moment, s->filter_state, s->mef_torque, s->root_torque};
+    return csv_write_row(user, x, 15);
+}
+
+/* The library in this process at output step `step`, best of 7: with a callback that does
+   nothing (integration and sampling) and with the CLI's row formatting into /dev/null. */
+static void library_rows(double step, double *noop, double *csv)
+{
+    rb_params p = kane(16);
+    rb_sim_options o = kane_options(RB_METHOD_RADAU, 1e-6, 1e-8);
+    FILE *null = fopen("/dev/null", "w");
+    o.step = step;
+    *noop = *csv = INFINITY;
+    for (int rep = 0; rep < 14 && null; rep++) {
+        rb_sim *s = NULL;
+        rb_error err;
+        if (rb_sim_create(&p, &o, &s, &err) != RB_OK) break;
+        const double t0 = now();
+        rb_sim_run(s, rep % 2 ? format_row : ignore, rep % 2 ? (void *)null : NULL, NULL, NULL, &err);
+        const double t = now() - t0;
+        if (rep % 2) *csv = fmin(*csv, t);
+        else *noop = fmin(*noop, t);
+        rb_sim_destroy(s);
+    }
+    if (null) fclose(null);
+}
+
+/* What the CLI's commit of one output costs: a file of `bytes` written next to `path`, flushed
+   and fsynced, renamed over `path`, its directory fsynced (cli/atomic_file.c). Best of 7 [s]. */
+static double commit_cost(const char *path, size_t bytes)
+{
+    char tmp[128], *buf = calloc(bytes, 1);
+    double best = INFINITY;
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    for (int rep = 0; rep < 7 && buf; rep++) {
+        const int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fd < 0) break;
+        const double t0 = now();
+        const int ok = write(fd, buf, bytes) == (ssize_t)bytes && fsync(fd) == 0;
+        close(fd);
+        const int dir = open("/tmp", O_RDONLY | O_DIRECTORY);
+        if (!ok || rename(tmp, path) != 0 || dir < 0) break;
+        (void)fsync(dir);
+        close(dir);
+        best = fmin(best, now() - t0);
+    }
+    free(buf);
+    unlink(path);
+    return best;
+}
+
 /*
  * 5. The CLI's own cost (issue 10: start-up, output sampling and CSV formatting together under
  * the integration time of the n = 16 benchmark at default tolerances; issue 13.19: start-up).
- * Each command runs as a child process (fork + exec, no shell), the fastest of 7 runs: start-up
- * is `rotbeam version` and `rotbeam keys`; `rotbeam simulate` of the n = 16 Kane model at the
- * default tolerances is timed whole, and its own report on stderr gives the library's wall time
- * (rb_sim_stats wall_ms, "... ms integrating", which includes the row callback). The run with
- * output.step = 20 writes 2 rows: its wall_ms is the integration alone; the CLI's overhead at
- * a finer grid is the whole process minus that integration (start-up, model file, output
- * sampling, CSV formatting and writing, exit), and the ratio overhead / integration is < 1 when
- * the target is met.
+ * Each command runs as a child process, the fastest of 7 runs: start-up is `rotbeam version`;
+ * `rotbeam simulate` of the n = 16 Kane model at the default tolerances is timed whole, and its
+ * own report on stderr gives the library's time (which includes the row callback); the run with
+ * output.step = 20 writes 2 rows: its library time is the integration. The parts of the rows'
+ * cost come from this process: sampling = the library with a callback that does nothing at r
+ * rows less at 2 rows; formatting = the same run with the CLI's csv_write_row into /dev/null less
+ * the one doing nothing. The rest (model file and set-up, writing, the durable commit: fsync of
+ * the file and of its directory, exit) is the whole less the others; the commit alone is timed
+ * below the table. overhead = whole - integration; the target is met when overhead/integration < 1.
  */
 static void cli_process_overhead(void)
 {
-    char model[] = "/tmp/rotbeam_bench_cli_XXXXXX", csv[64], err[64], line[512];
+    char model[] = "/tmp/rotbeam_bench_cli_XXXXXX", csv[64], err[64];
     const int fd = mkstemp(model);
     if (fd < 0) return;
     FILE *f = fdopen(fd, "w");
@@ -408,54 +496,37 @@ static void cli_process_overhead(void)
         {"simulate", model, "-o", csv, "--set", "output.step=0.01", NULL},
     };
     const char *names[] = {"rotbeam version", "rotbeam keys", "simulate, 2 rows (step 20 s)",
-                           "simulate, 201 rows (step 0.1 s)", "simulate, 2001 rows (step 0.01 s)"};
-    double wall[5], lib[5], integration = NAN;
+                           "simulate, 201 rows (step 0.1 s)", "simulate, 2001 rows (step 0.01 s, the default)"};
+    const double steps[] = {0, 0, 20, 0.1, 0.01};
+    double wall[5], lib[5], noop[5], fmt[5];
     printf("\n5. The CLI as a process (n = 16, default tolerances and method; fastest of 7 runs, fork + exec)\n");
     for (int r = 0; r < 5; r++) {
         wall[r] = lib[r] = INFINITY;
         for (int rep = 0; rep < 7; rep++) {
-            char *argv[12] = {(char *)ROTBEAM_CLI};
-            for (int k = 0; runs[r][k]; k++) argv[k + 1] = (char *)runs[r][k];
-            const double t0 = now();
-            const pid_t pid = fork();
-            if (pid == 0) {
-                const int e = open(err, O_WRONLY | O_CREAT | O_TRUNC, 0600), o = open("/dev/null", O_WRONLY);
-                if (e < 0 || o < 0 || dup2(e, 2) < 0 || dup2(o, 1) < 0) _exit(126);
-                execv(ROTBEAM_CLI, argv);
-                _exit(127);
-            }
-            int status = 0;
-            if (pid < 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+            double w, l;
+            if (cli_run(runs[r], err, &w, &l) != 0) {
                 printf("  %s: failed\n", names[r]);
                 break;
             }
-            wall[r] = fmin(wall[r], now() - t0);
-            FILE *e = fopen(err, "r");
-            while (e && fgets(line, sizeof line, e)) { /* "..., 35.5 ms integrating" */
-                const char *end = strstr(line, " ms integrating"), *num = end;
-                while (num && num > line && num[-1] != ' ') num--;
-                if (end) lib[r] = fmin(lib[r], 1e-3 * strtod(num, NULL));
-            }
-            if (e) fclose(e);
+            wall[r] = fmin(wall[r], w);
+            lib[r] = fmin(lib[r], l);
         }
+        if (r >= 2) library_rows(steps[r], &noop[r], &fmt[r]);
     }
-    integration = lib[2];
-    /* The parts of the overhead, from differences of the runs: start-up and exit = the version
-       process; set-up (model file, FE assembly, round-off check, outputs) = the 2-row run less the
-       start-up and the library; the library's output sampling = its time at r rows less at 2;
-       the CLI's rows (CSV formatting and writing) = the rest of the growth with the rows. */
-    const double startup = wall[0], setup = wall[2] - wall[0] - lib[2];
-    for (int r = 0; r < 2; r++) printf("  %-34s %7.1f ms\n", names[r], 1e3 * wall[r]);
-    printf("  %-34s %7s %9s %9s %9s %9s %9s %9s %7s\n", "", "whole", "integr.", "start-up", "set-up",
-           "sampling", "CSV rows", "overhead", "ratio");
+    const double integration = lib[2], startup = wall[0];
+    for (int r = 0; r < 2; r++) printf("  %-46s %7.1f ms\n", names[r], 1e3 * wall[r]);
+    printf("  %-46s %6s %7s %8s %8s %8s %7s %8s %6s\n", "", "whole", "integr.", "start-up", "sampling", "format.",
+           "rest", "overhead", "ratio");
     for (int r = 2; r < 5; r++) {
-        const double overhead = wall[r] - integration, sampling = lib[r] - lib[2];
-        const double rows = wall[r] - wall[2] - sampling;
-        printf("  %-34s %7.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %6.2fx%s\n", names[r], 1e3 * wall[r],
-               1e3 * integration, 1e3 * startup, 1e3 * setup, 1e3 * sampling, 1e3 * rows, 1e3 * overhead,
+        const double overhead = wall[r] - integration, sampling = noop[r] - noop[2], format = fmt[r] - noop[r];
+        const double rest = overhead - startup - sampling - format;
+        printf("  %-46s %6.1f %7.1f %8.1f %8.1f %8.1f %7.1f %8.1f %5.2fx%s\n", names[r], 1e3 * wall[r],
+               1e3 * integration, 1e3 * startup, 1e3 * sampling, 1e3 * format, 1e3 * rest, 1e3 * overhead,
                overhead / integration, overhead < integration ? "" : " (target < 1 NOT met)");
     }
-    printf("  (ms; integration: the library's time at 2 rows; overhead = whole - integration, target < 1x)\n");
+    printf("  (ms; integration: the CLI's library time at 2 rows; rest: model file, set-up, writing, commit, exit)\n");
+    printf("  the commit of one output (write, fsync, rename, fsync of the directory): %.2f ms (2001-row size)\n",
+           1e3 * commit_cost(csv, 2001 * 300));
     unlink(csv);
     unlink(err);
     unlink(model);
