@@ -348,19 +348,17 @@ rb_status rb_fe_patch_params(const rb_params *p, double lp, rb_params *out, rb_e
 
 void rb_fe_cuv_forms(const rb_fe *fe, const double *const *p, const double *const *r, int npairs, double *f)
 {
-    for (int k = 0; k < npairs; k++) f[k] = 0.0;
-    for (int e = 0; e < fe->n; e++) {
-        int dv[4], du[2];
-        rb_fe_element_dofs(e, dv, du);
-        for (int a = 0; a < 2; a++) {
-            if (du[a] < 0) continue;
-            const double *c = fe->cuv + 8 * (size_t)e + 4 * a;
-            for (int k = 0; k < npairs; k++) {
-                double s = 0.0;
-                for (int b = 0; b < 4; b++)
-                    if (dv[b] >= 0) s += c[b] * r[k][dv[b]];
-                f[k] += p[k][du[a]] * s;
-            }
+    /* the DOFs of rb_fe_element_dofs: element e >= 1 couples u[e-1], u[e] with v[2e-2 .. 2e+1];
+       the root element (its left node clamped) u[0] with v[0], v[1] */
+    for (int k = 0; k < npairs; k++) {
+        const double *c = fe->cuv, *pu = p[k], *rv = r[k];
+        double sum = pu[0] * (c[6] * rv[0] + c[7] * rv[1]);
+        for (int e = 1; e < fe->n; e++) {
+            c = fe->cuv + 8 * (size_t)e;
+            const double *x = rv + 2 * e - 2, *y = pu + e - 1;
+            sum += y[0] * (c[0] * x[0] + c[1] * x[1] + c[2] * x[2] + c[3] * x[3]) +
+                   y[1] * (c[4] * x[0] + c[5] * x[1] + c[6] * x[2] + c[7] * x[3]);
         }
+        f[k] = sum;
     }
 }

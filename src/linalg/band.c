@@ -89,33 +89,60 @@ static const double *band_column(const rb_band *b, int j)
     return b->ab + (size_t)j * (size_t)(b->kd + 1) + b->kd - j;
 }
 
+/* The sums of rb_band_forms3 over columns j0 <= j < n, all with kd entries above the diagonal
+   (j0 >= kd): inlined with kd a constant for the usual bandwidths, so the inner loop unrolls.
+   acc: the diagonal parts of x^T A x, y^T A x, y^T B y, x^T C x, then their off-diagonal parts. */
+static inline __attribute__((always_inline)) void forms_columns(const rb_band *A, const rb_band *B, const rb_band *C,
+                                                                 const double *x, const double *y, int kd, int j0,
+                                                                 double acc[8])
+{
+    for (int j = j0; j < A->n; j++) {
+        const double *a = band_column(A, j), *b = band_column(B, j), *c = band_column(C, j);
+        const double xj = x[j], yj = y[j];
+        acc[0] += a[j] * xj * xj;
+        acc[1] += a[j] * yj * xj;
+        acc[2] += b[j] * yj * yj;
+        acc[3] += c[j] * xj * xj;
+        for (int i = j - kd; i < j; i++) {
+            acc[4] += a[i] * x[i] * xj;
+            acc[5] += a[i] * (y[i] * xj + yj * x[i]);
+            acc[6] += b[i] * y[i] * yj;
+            acc[7] += c[i] * x[i] * xj;
+        }
+    }
+}
+
 int rb_band_forms3(const rb_band *A, const rb_band *B, const rb_band *C, const double *x, const double *y,
                    double f[4])
 {
     if (A->n != B->n || A->n != C->n || A->kd != B->kd || A->kd != C->kd)
         return -1;
-    const int n = A->n, kd = A->kd;
-    double xax = 0.0, yax = 0.0, yby = 0.0, xcx = 0.0; /* off-diagonal sums (counted twice) */
-    double dxax = 0.0, dyax = 0.0, dyby = 0.0, dxcx = 0.0;
-    for (int j = 0; j < n; j++) {
+    const int n = A->n, kd = A->kd, head = kd < n ? kd : n;
+    double acc[8] = {0};
+    for (int j = 0; j < head; j++) { /* the first columns: fewer than kd entries above */
         const double *a = band_column(A, j), *b = band_column(B, j), *c = band_column(C, j);
-        const int i0 = j - kd > 0 ? j - kd : 0;
         const double xj = x[j], yj = y[j];
-        dxax += a[j] * xj * xj;
-        dyax += a[j] * yj * xj;
-        dyby += b[j] * yj * yj;
-        dxcx += c[j] * xj * xj;
-        for (int i = i0; i < j; i++) {
-            xax += a[i] * x[i] * xj;
-            yax += a[i] * (y[i] * xj + yj * x[i]);
-            yby += b[i] * y[i] * yj;
-            xcx += c[i] * x[i] * xj;
+        acc[0] += a[j] * xj * xj;
+        acc[1] += a[j] * yj * xj;
+        acc[2] += b[j] * yj * yj;
+        acc[3] += c[j] * xj * xj;
+        for (int i = 0; i < j; i++) {
+            acc[4] += a[i] * x[i] * xj;
+            acc[5] += a[i] * (y[i] * xj + yj * x[i]);
+            acc[6] += b[i] * y[i] * yj;
+            acc[7] += c[i] * x[i] * xj;
         }
     }
-    f[0] = dxax + 2.0 * xax;
-    f[1] = dyax + yax;
-    f[2] = dyby + 2.0 * yby;
-    f[3] = dxcx + 2.0 * xcx;
+    if (kd == 3)
+        forms_columns(A, B, C, x, y, 3, head, acc);
+    else if (kd == 1)
+        forms_columns(A, B, C, x, y, 1, head, acc);
+    else
+        forms_columns(A, B, C, x, y, kd, head, acc);
+    f[0] = acc[0] + 2.0 * acc[4];
+    f[1] = acc[1] + acc[5];
+    f[2] = acc[2] + 2.0 * acc[6];
+    f[3] = acc[3] + 2.0 * acc[7];
     return 0;
 }
 
