@@ -33,7 +33,7 @@ struct atomic_file {
  * The temporary names of the open files, for atomic_file_remove_all_temps (which may run in a
  * signal handler: it only reads these pointers and calls unlink).
  */
-#define MAX_LIVE 16
+#define MAX_LIVE 32
 static char *volatile live_temps[MAX_LIVE];
 static volatile sig_atomic_t catch_interrupts, interrupted;
 

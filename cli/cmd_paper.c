@@ -35,6 +35,12 @@
 #define PAPER_ELEMENTS 10 /* mesh of the paper's study (a node at the patch end L/10) */
 #define INSET_END 5.0     /* [s] the second panel of a figure: the transient */
 
+/* The help is longer than the 4095 characters C guarantees for a literal; gcc and clang take
+ * any length. */
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Woverlength-strings"
+#endif
 static const char usage[] =
     "Usage: rotbeam paper [MODEL.ini] [-o DIR] [--set SECTION.KEY=VALUE] [--speeds LIST]\n"
     "                     [--quiet]\n"
@@ -78,8 +84,8 @@ static const char usage[] =
     "  -q, --quiet        no progress bar and no timings on stderr (errors still are)\n"
     "  -h, --help         show this help\n"
     "\n"
-    "Files in DIR (each appears complete or not at all; a column with a unit has\n"
-    "a name ending in that unit, docs/columns.md):\n"
+    "Files in DIR (all appear together, complete, or none; a column with a unit\n"
+    "has a name ending in that unit, docs/columns.md):\n"
     "  frequencies.csv    hub,speed_rad_s,mode,frequency_rad_s,frequency_hz,\n"
     "                     frequency_sim_mesh_rad_s\n"
     "  speed_0.3.csv ...  t_s,tip_case1_mm,tip_case2_mm[,tip_case2b_mm],\n"
@@ -94,16 +100,31 @@ static const char usage[] =
     "                     over 30-40 s max |tip|, mean tip and the oscillation about\n"
     "                     the drift (half the peak-to-peak of tip minus its least-\n"
     "                     squares line); run = complete, diverged or stopped\n"
-    "                     (numbers of a stopped run: empty cells)\n"
+    "                     (numbers of a stopped run: empty cells); after an\n"
+    "                     interrupt also cancelled or not run\n"
     "  README.txt         the set-up and the findings in words\n"
+    "\n"
+    "SIGINT or SIGTERM (Ctrl-C) stops the study at its next step (the running\n"
+    "simulations are cancelled; a speed's stability or tuning under way finishes)\n"
+    "and keeps what was computed under partial names, never over the files of an\n"
+    "earlier study: frequencies.csv.partial once the frequencies are done; once the\n"
+    "simulations have started also summary.csv.partial (every case; run =\n"
+    "cancelled, with stopped_at_s the last time kept, or not run),\n"
+    "speed_<S>.csv.partial (the rows computed; empty cells for the rest) and the\n"
+    "figures as <NAME>.partial.png; README.txt.partial only when every run had\n"
+    "finished. One line on stderr says what was kept where. A complete study\n"
+    "removes the stale .partial files of its own file names.\n"
     "\n"
     "Exit status: 0 the study completed (unstable cases are a finding); 1 a real\n"
     "error (cannot write, bad model, library failure, a run stopped although its\n"
-    "loop is stable); 2 bad command line; 130 SIGINT/SIGTERM (nothing written).\n"
+    "loop is stable); 2 bad command line; 130 SIGINT/SIGTERM (partial results kept).\n"
     "\n"
     "Examples:\n"
     "  rotbeam paper -o out/paper\n"
     "  rotbeam paper examples/paper_case2_4.5.ini --speeds 1,4.5 -o out/mine\n";
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
 
 static int run(int argc, char **argv);
 
@@ -161,16 +182,32 @@ static int probe_outputs(const char *dir, const job *j)
     return rc ? -1 : 0;
 }
 
+/* DIR/NAME as one of the outputs `o`, with its partial name (NAME.partial, or NAME.partial.png
+ * for a figure, as simulate's): kept under it when the study is interrupted, and a stale one of
+ * an earlier run removed when the study completes. NULL (reported) when it cannot be opened. */
+static atomic_file *open_output(outputs *o, const char *path, int figure)
+{
+    char *partial = outputs_partial_name(path, figure);
+    atomic_file *f = NULL;
+    int why;
+    if (!partial)
+        cli_fail("out of memory");
+    else
+        f = outputs_open(o, "--dir", path, partial, &why);
+    free(partial);
+    return f;
+}
+
 /* Writes DIR/NAME as one of the outputs `o` (committed with the others). 0, or -1 (reported). */
 static int write_file(outputs *o, const char *dir, const char *name, file_writer w, void *ctx)
 {
     char *path = join(dir, name);
     atomic_file *f;
-    int rc = -1, why;
+    int rc = -1;
 
     if (!path)
         return cli_fail("out of memory");
-    if (!(f = outputs_open(o, "--dir", path, NULL, &why)))
+    if (!(f = open_output(o, path, 0)))
         rc = -1;
     else if (w(atomic_file_stream(f), ctx) != 0 || ferror(atomic_file_stream(f)))
         cli_fail("cannot write '%s': %s", path, strerror(errno ? errno : EIO));
@@ -205,6 +242,8 @@ static void curve_label(const paper_study *s, const rb_paper_case *c, char *buf,
         snprintf(buf, n,
                  "tuned: PPF + MEF (rotbeam tune: g#d1#u = %.4g, g#d2#u = %.4g, g#d3#u = %.4g), free hub",
                  co->mef_g1, co->mef_g2, co->mef_g3);
+    if (c->cancelled)
+        snprintf(buf + strlen(buf), n - strlen(buf), " #[0x2014] cancelled at t = %.3g s (interrupted)", c->t_stop);
 }
 
 /* The figure's name: fig3_speed_0.3.png (the paper's figure numbers) or tip_speed_2.png. */
@@ -244,7 +283,7 @@ static int figure_curves(const paper_study *s, int is, figure_data *d, paper_cur
     return n;
 }
 
-/* DIR/<figure name>. 0, or -1 (reported). */
+/* DIR/<figure name> (none for a speed without a run: an interrupted study). 0, or -1 (reported). */
 static int write_figure(outputs *o, const char *dir, const paper_study *s, int is, figure_data *d)
 {
     paper_curve curves[RB_PAPER_KINDS];
@@ -254,11 +293,15 @@ static int write_figure(outputs *o, const char *dir, const paper_study *s, int i
     atomic_file *f;
     int n = figure_curves(s, is, d, curves, labels), rc;
 
+    if (n == 0)
+        return 0;
     paper_speed_text(sp, sizeof sp, s->o.speeds[is].speed);
     if (s->o.speeds[is].figure > 0)
         snprintf(title, sizeof title, "Fig. %d: tip deflection for hub speed %s rad/s", s->o.speeds[is].figure, sp);
     else
         snprintf(title, sizeof title, "Tip deflection for hub speed %s rad/s", sp);
+    if (s->interrupted)
+        snprintf(title + strlen(title), sizeof title - strlen(title), " (interrupted: partial results)");
     paper_controllers_text(s, ctl, sizeof ctl);
     snprintf(subtitle, sizeof subtitle, "%s, simplified model (Eqs. 47#[0x2013]48), %d elements, %g mm initial tip "
              "deflection, %s",
@@ -268,7 +311,7 @@ static int write_figure(outputs *o, const char *dir, const paper_study *s, int i
     figure_name(s, is, name, sizeof name);
     if (!(path = join(dir, name)))
         return cli_fail("out of memory");
-    if (!(f = outputs_open(o, "--dir", path, NULL, &rc)))
+    if (!(f = open_output(o, path, 1)))
         rc = -1;
     else if (plot_paper(f, &fig, why, sizeof why) != 0)
         rc = cli_fail("%s", why) != 0 ? -1 : -1; /* cli_fail reports; -1 either way */
@@ -313,7 +356,9 @@ static int setup(paper_study *s, paper_args *a)
     return 0;
 }
 
-/* Steps 2 and 3, the speeds in parallel; the first failure (in speed order) is reported. */
+/* Steps 2 and 3, the speeds in parallel; the first failure (in speed order) is reported. After
+ * SIGINT/SIGTERM no further speed starts (the ones under way finish: these steps take no
+ * callback). 0, 1 interrupted, or -1 (reported). */
 static int analyse_and_tune(paper_study *s, double *t_stab, double *t_tune)
 {
     rb_status st[RB_PAPER_MAX_SPEEDS];
@@ -321,22 +366,22 @@ static int analyse_and_tune(paper_study *s, double *t_stab, double *t_tune)
     struct timespec t1;
     int ns = s->o.nspeeds;
 
-    clock_gettime(CLOCK_MONOTONIC, &t1);
+    for (int step = 0; step < 2; step++) {
+        clock_gettime(CLOCK_MONOTONIC, &t1);
 #pragma omp parallel for schedule(dynamic, 1)
-    for (int is = 0; is < ns; is++)
-        st[is] = rb_paper_analyse_speed(s->lib, is, &err[is]);
-    for (int is = 0; is < ns; is++)
-        if (st[is] != RB_OK)
-            return cli_fail_lib(st[is], &err[is]) ? -1 : -1;
-    *t_stab = progress_seconds_since(&t1);
-    clock_gettime(CLOCK_MONOTONIC, &t1);
-#pragma omp parallel for schedule(dynamic, 1)
-    for (int is = 0; is < ns; is++)
-        st[is] = rb_paper_tune_speed(s->lib, is, &err[is]);
-    for (int is = 0; is < ns; is++)
-        if (st[is] != RB_OK)
-            return cli_fail_lib(st[is], &err[is]) ? -1 : -1;
-    *t_tune = progress_seconds_since(&t1);
+        for (int is = 0; is < ns; is++) {
+            st[is] = RB_OK;
+            if (!atomic_file_interrupted())
+                st[is] = step == 0 ? rb_paper_analyse_speed(s->lib, is, &err[is])
+                                   : rb_paper_tune_speed(s->lib, is, &err[is]);
+        }
+        if (atomic_file_interrupted())
+            return 1;
+        for (int is = 0; is < ns; is++)
+            if (st[is] != RB_OK)
+                return cli_fail_lib(st[is], &err[is]) ? -1 : -1;
+        *(step == 0 ? t_stab : t_tune) = progress_seconds_since(&t1);
+    }
     for (int is = 0; is < ns; is++)
         rb_paper_get_speed(s->lib, is, &s->sr[is]);
     for (int is = 0; is < ns; is++)
@@ -378,7 +423,7 @@ static int on_progress(void *user, double fraction)
 }
 
 /* Step 4: the runs in parallel, the slow ones (case 1: no MEF damping of the high modes) first. */
-static int simulate_all(paper_study *s, paper_job *jobs, int *njobs, double *t_sim)
+static void simulate_all(paper_study *s, paper_job *jobs, int *njobs, double *t_sim)
 {
     struct timespec t1;
     int n = 0;
@@ -389,13 +434,16 @@ static int simulate_all(paper_study *s, paper_job *jobs, int *njobs, double *t_s
     *njobs = n;
     s->show_progress = s->show_progress && n > 0;
     progress_begin(&s->bar, "paper");
-    atomic_file_catch_interrupts(1);
     clock_gettime(CLOCK_MONOTONIC, &t1);
 #pragma omp parallel for schedule(dynamic, 1)
     for (int j = 0; j < n; j++) {
         int idx = jobs[j].index;
-        jobs[j].status = rb_paper_simulate_case(s->lib, idx / RB_PAPER_KINDS, (rb_paper_kind)(idx % RB_PAPER_KINDS),
-                                                on_progress, &jobs[j], &jobs[j].err);
+        if (atomic_file_interrupted()) /* SIGINT/SIGTERM: the runs not started stay "not run" */
+            jobs[j].status = RB_ERR_CANCELLED;
+        else
+            jobs[j].status = rb_paper_simulate_case(s->lib, idx / RB_PAPER_KINDS,
+                                                    (rb_paper_kind)(idx % RB_PAPER_KINDS), on_progress, &jobs[j],
+                                                    &jobs[j].err);
 #pragma omp critical(rotbeam_paper_progress)
         s->fraction[idx] = 1.0;
     }
@@ -403,7 +451,6 @@ static int simulate_all(paper_study *s, paper_job *jobs, int *njobs, double *t_s
     progress_end(&s->bar);
     for (int idx = 0; idx < s->o.nspeeds * RB_PAPER_KINDS; idx++)
         rb_paper_get_case(s->lib, idx / RB_PAPER_KINDS, (rb_paper_kind)(idx % RB_PAPER_KINDS), &s->cases[idx]);
-    return 0;
 }
 
 /* The first run (in case order) that failed for a reason other than a stop. 0, or -1 (reported). */
@@ -421,8 +468,18 @@ static int check_runs(const paper_study *s, const paper_job *jobs, int njobs, do
     return 0;
 }
 
-/* Every file of the study into `outs` (committed by the caller). 0, or -1 (reported). */
-static int write_files(outputs *outs, const char *dir, paper_study *s)
+/* How far the study got: what its files can hold. */
+typedef enum paper_stage {
+    STAGE_NONE,        /* nothing computed */
+    STAGE_FREQUENCIES, /* the natural frequencies */
+    STAGE_RUNS,        /* stability and tuning of every speed; the runs started */
+    STAGE_COMPLETE     /* every run ended */
+} paper_stage;
+
+/* Every file of the stage's results into `outs` (committed or kept by the caller): frequencies;
+ * then summary, speed_<S>.csv and the figures; README.txt only for a complete study. 0, or -1
+ * (reported). */
+static int write_files(outputs *outs, const char *dir, paper_study *s, paper_stage stage)
 {
     figure_data d = {NULL, {NULL}, (long)floor(s->o.duration / s->o.step + 1e-9) + 2};
     int rc = -1;
@@ -435,8 +492,13 @@ static int write_files(outputs *outs, const char *dir, paper_study *s)
             cli_fail("out of memory");
             goto done;
         }
-    if (write_file(outs, dir, "frequencies.csv", paper_write_frequencies, s) != 0 ||
-        write_file(outs, dir, "summary.csv", paper_write_summary, s) != 0)
+    if (write_file(outs, dir, "frequencies.csv", paper_write_frequencies, s) != 0)
+        goto done;
+    if (stage < STAGE_RUNS) {
+        rc = 0;
+        goto done;
+    }
+    if (write_file(outs, dir, "summary.csv", paper_write_summary, s) != 0)
         goto done;
     for (int is = 0; is < s->o.nspeeds; is++) {
         char name[64], sp[32];
@@ -446,7 +508,7 @@ static int write_files(outputs *outs, const char *dir, paper_study *s)
         if (write_file(outs, dir, name, paper_write_speed, &x) != 0 || write_figure(outs, dir, s, is, &d) != 0)
             goto done;
     }
-    rc = write_file(outs, dir, "README.txt", paper_write_readme, s);
+    rc = stage == STAGE_COMPLETE ? write_file(outs, dir, "README.txt", paper_write_readme, s) : 0;
 done:
     free(d.t);
     for (int k = 0; k < RB_PAPER_KINDS; k++)
@@ -466,21 +528,64 @@ static void print_file_list(const paper_study *s, const char *dir)
     fflush(stdout);
 }
 
-static int interrupted(void)
-{
-    fflush(stdout);
-    fprintf(stderr, "rotbeam: paper interrupted (%s) during the simulations; nothing was "
-                    "written (the files of the study appear only together)\n",
-            atomic_file_interrupted() == SIGINT ? "SIGINT" : "SIGTERM");
-    return CLI_EXIT_INTERRUPTED;
-}
-
-/* The timings [s]: frequencies, stability, tuning, simulations, run time, files; from t0. */
+/* The run's record: how far the study got (and what it was doing), and the timings [s] of
+ * frequencies, stability, tuning, simulations, run time and files, from t0. */
 typedef struct paper_times {
     struct timespec t0;
     double freq, stab, tune, sim, run_sum, out;
     int njobs;
+    paper_stage stage;
+    const char *when; /* the step under way: "during the simulations" */
 } paper_times;
+
+/* What an interrupted study keeps, in words (after "interrupted (SIGINT) <when>: "). */
+static void kept_words(const paper_study *s, const char *dir, paper_stage stage, char *buf, size_t n)
+{
+    int runs = 0, finished = 0, cancelled = 0;
+    for (int k = 0; k < s->o.nspeeds * RB_PAPER_KINDS; k++) {
+        const rb_paper_case *c = &s->cases[k];
+        runs += c->used;
+        finished += c->used && c->simulated && !c->cancelled;
+        cancelled += c->used && c->cancelled;
+    }
+    if (stage == STAGE_FREQUENCIES)
+        snprintf(buf, n, "the natural frequencies kept in %s%sfrequencies.csv.partial", dir,
+                 dir[strlen(dir) - 1] == '/' ? "" : "/");
+    else if (stage == STAGE_RUNS)
+        snprintf(buf, n,
+                 "%d of %d runs finished, %d cancelled, %d not run; partial results in %s: "
+                 "frequencies.csv.partial, summary.csv.partial, speed_<S>.csv.partial and the figures "
+                 "as <NAME>.partial.png",
+                 finished, runs, cancelled, runs - finished - cancelled, dir);
+    else
+        snprintf(buf, n, "every run had finished; the study's files kept in %s as <NAME>.partial "
+                 "(<NAME>.partial.png for a figure)", dir);
+}
+
+/* After SIGINT/SIGTERM: the files of what was computed (written here unless `written`) are kept
+ * as NAME.partial, never over the files of a complete study; one line says when the study
+ * stopped and what was kept where. Returns CLI_EXIT_INTERRUPTED. */
+static int keep_interrupted(job *j, const char *dir, paper_study *s, const paper_times *tm, int written)
+{
+    char list[4096] = "", words[1400] = "nothing was computed; no file written";
+    int sig = atomic_file_interrupted(), opened, kept;
+
+    s->interrupted = 1;
+    if (!written && tm->stage > STAGE_NONE && write_files(&j->out, dir, s, tm->stage) != 0) {
+        outputs_abort(&j->out);
+        snprintf(words, sizeof words, "the partial results could not be written (above)");
+    } else if (tm->stage > STAGE_NONE) {
+        opened = j->out.n;
+        kept = outputs_keep_partial(&j->out, list, sizeof list);
+        kept_words(s, dir, tm->stage, words, sizeof words);
+        if (kept < opened) /* the reason a file was lost */
+            snprintf(words + strlen(words), sizeof words - strlen(words), "; but %.1000s", list);
+    }
+    fflush(stdout);
+    fprintf(stderr, "rotbeam: paper interrupted (%s) %s: %s\n", sig == SIGINT ? "SIGINT" : "SIGTERM", tm->when,
+            words);
+    return CLI_EXIT_INTERRUPTED;
+}
 
 static void print_times(const paper_times *t)
 {
@@ -491,22 +596,71 @@ static void print_times(const paper_times *t)
             omp_get_max_threads() == 1 ? "thread" : "threads", t->run_sum, t->out, progress_seconds_since(&t->t0));
 }
 
-/* Frequencies, stability, tuning and the runs. -1 to go on, else an exit status (reported). */
+/* Frequencies, stability, tuning and the runs, each step followed by a look for SIGINT/SIGTERM.
+ * -1 to go on, else an exit status (reported; CLI_EXIT_INTERRUPTED: not yet, tm->stage says how
+ * far the study got). */
 static int compute(paper_study *s, paper_times *tm, paper_job *jobs)
 {
     rb_error err = {RB_OK, ""};
-    rb_status st = rb_paper_frequencies(s->lib, &err);
-    if (st != RB_OK)
-        return cli_fail_lib(st, &err);
-    paper_print_frequencies(s);
-    tm->freq = progress_seconds_since(&tm->t0);
-    if (analyse_and_tune(s, &tm->stab, &tm->tune) != 0 || simulate_all(s, jobs, &tm->njobs, &tm->sim) != 0)
-        return CLI_EXIT_FAILURE;
+    rb_status st;
+    int rc;
+
+    tm->when = "before the study started";
     if (atomic_file_interrupted())
-        return interrupted();
+        return CLI_EXIT_INTERRUPTED;
+    tm->when = "during the natural frequencies";
+    if ((st = rb_paper_frequencies(s->lib, &err)) != RB_OK)
+        return cli_fail_lib(st, &err);
+    tm->stage = STAGE_FREQUENCIES;
+    paper_print_frequencies(s);
+    fflush(stdout); /* what is known comes out before the longer steps (through a pipe too) */
+    tm->freq = progress_seconds_since(&tm->t0);
+    if (atomic_file_interrupted())
+        return CLI_EXIT_INTERRUPTED;
+    tm->when = "during the stability analysis and tuning";
+    if ((rc = analyse_and_tune(s, &tm->stab, &tm->tune)) != 0)
+        return rc > 0 ? CLI_EXIT_INTERRUPTED : CLI_EXIT_FAILURE;
+    paper_tuning_lines(stdout, s);
+    fflush(stdout);
+    tm->stage = STAGE_RUNS;
+    tm->when = "during the simulations";
+    simulate_all(s, jobs, &tm->njobs, &tm->sim);
+    if (atomic_file_interrupted())
+        return CLI_EXIT_INTERRUPTED;
     if (check_runs(s, jobs, tm->njobs, &tm->run_sum) != 0)
         return CLI_EXIT_FAILURE;
+    tm->stage = STAGE_COMPLETE;
+    tm->when = "while writing the files";
     return -1;
+}
+
+/* The complete study: the tables on stdout, then every file, committed all together or none
+ * (an interrupt while they are written keeps them as NAME.partial). An exit status. */
+static int finish_study(job *j, const char *dir, paper_study *s, paper_times *tm, int quiet)
+{
+    struct timespec t1;
+    int incomplete = 0;
+
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    paper_print_summary(s);
+    paper_findings(stdout, s);
+    printf("\n");
+    fflush(stdout);
+    if (write_files(&j->out, dir, s, STAGE_COMPLETE) != 0)
+        return CLI_EXIT_FAILURE;
+    if (atomic_file_interrupted())
+        return keep_interrupted(j, dir, s, tm, 1);
+    if (outputs_commit(&j->out) != 0) /* also removes stale NAME.partial files of the study */
+        return CLI_EXIT_FAILURE;
+    tm->out = progress_seconds_since(&t1);
+    print_file_list(s, dir);
+    if (!quiet)
+        print_times(tm);
+    for (int k = 0; k < s->o.nspeeds * RB_PAPER_KINDS; k++)
+        incomplete |= s->cases[k].used && s->cases[k].stopped;
+    if (incomplete)
+        return cli_fail("the study is incomplete: a run stopped although its loop is not unstable (see summary.csv)");
+    return CLI_EXIT_OK;
 }
 
 static int study_run(paper_args *a)
@@ -515,13 +669,15 @@ static int study_run(paper_args *a)
     paper_job *jobs = calloc(RB_PAPER_MAX_SPEEDS * RB_PAPER_KINDS, sizeof *jobs);
     paper_times tm = {0};
     char why[1200];
-    int rc = CLI_EXIT_FAILURE, incomplete = 0;
-    struct timespec t1;
+    int rc = CLI_EXIT_FAILURE;
     job j;
 
     (void)job_start(&j, "paper", &a->cmd, 0); /* the model is a->model (execute) */
     if (a->have_model)
         job_inputs_of(&j, a->model.model);
+    /* From here SIGINT/SIGTERM stop the study at its next step or progress callback, and what
+     * it computed is kept (keep_interrupted); a second one ends the process. */
+    atomic_file_catch_interrupts(1);
     clock_gettime(CLOCK_MONOTONIC, &tm.t0);
     if (!s || !jobs) {
         cli_fail("out of memory");
@@ -537,28 +693,10 @@ static int study_run(paper_args *a)
     openblas_set_num_threads(1); /* the parallelism is over the speeds and the runs */
     s->show_progress = !a->quiet;
     paper_print_header(s);
-    if ((rc = compute(s, &tm, jobs)) >= 0)
-        goto done;
-    rc = CLI_EXIT_FAILURE;
-    clock_gettime(CLOCK_MONOTONIC, &t1);
-    paper_print_summary(s);
-    paper_tuning_lines(stdout, s);
-    paper_findings(stdout, s);
-    printf("\n");
-    fflush(stdout);
-    /* Every file is written: then they appear, all together or none. */
-    if (write_files(&j.out, a->dir, s) != 0 || outputs_commit(&j.out) != 0)
-        goto done;
-    tm.out = progress_seconds_since(&t1);
-    print_file_list(s, a->dir);
-    if (!a->quiet)
-        print_times(&tm);
-    for (int k = 0; k < s->o.nspeeds * RB_PAPER_KINDS; k++)
-        incomplete |= s->cases[k].used && s->cases[k].stopped;
-    if (incomplete)
-        cli_fail("the study is incomplete: a run stopped although its loop is not unstable (see summary.csv)");
-    else
-        rc = CLI_EXIT_OK;
+    if ((rc = compute(s, &tm, jobs)) == CLI_EXIT_INTERRUPTED)
+        rc = keep_interrupted(&j, a->dir, s, &tm, 0);
+    else if (rc < 0)
+        rc = finish_study(&j, a->dir, s, &tm, a->quiet);
 done:
     job_end(&j, rc);
     if (s)

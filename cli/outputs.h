@@ -25,7 +25,7 @@
 #include "atomic_file.h"
 #include "rotbeam.h"
 
-#define OUTPUTS_MAX 16
+#define OUTPUTS_MAX 32 /* paper: 2 files, 2 per speed (8 speeds), README.txt */
 
 typedef struct outputs_item {
     atomic_file *file; /* NULL once committed or abandoned */

@@ -122,11 +122,32 @@ void paper_print_frequencies(const paper_study *s)
 
 /* ---- summary ------------------------------------------------------------------------------ */
 
+const char *paper_run_word(const rb_paper_case *c)
+{
+    if (!c->simulated)
+        return "not run";
+    if (c->cancelled)
+        return "cancelled";
+    return c->diverged ? "diverged" : c->stopped ? "stopped" : "complete";
+}
+
+int paper_run_complete(const rb_paper_case *c)
+{
+    return c->simulated && !c->cancelled && !c->diverged && !c->stopped;
+}
+
 static const char *control_name(rb_paper_kind k) { return k == RB_PAPER_CASE_1 ? "PPF" : "PPF+MEF"; }
 
 static void note_stop(const rb_paper_case *c, char *buf, size_t n)
 {
-    if (c->stopped)
+    if (!c->simulated)
+        snprintf(buf + strlen(buf), n - strlen(buf), "%sthe study was interrupted before this run started",
+                 buf[0] ? "; " : "");
+    else if (c->cancelled)
+        snprintf(buf + strlen(buf), n - strlen(buf),
+                 "%sthe study was interrupted: the run was cancelled at t = %.4g s (its rows so far kept)",
+                 buf[0] ? "; " : "", c->t_stop);
+    else if (c->stopped)
         snprintf(buf + strlen(buf), n - strlen(buf), "%sthe run stopped at t = %.4g s: %s", buf[0] ? "; " : "",
                  c->t_stop, c->over_limit ? "|tip deflection| exceeded the beam length" : c->message);
 }
@@ -171,7 +192,7 @@ static void summary_row(FILE *f, const paper_study *s, int is, const rb_paper_ca
 {
     char b[15][CSV_DOUBLE_SIZE], fig[16] = "", note[1024];
     const rb_control_options *co = &c->options.control;
-    int mef = co->mef_enabled, done = !(c->diverged || c->stopped);
+    int mef = co->mef_enabled, done = paper_run_complete(c);
     if (s->o.speeds[is].figure > 0)
         snprintf(fig, sizeof fig, "%d", s->o.speeds[is].figure);
     case_note(s, is, c, note, sizeof note);
@@ -184,7 +205,7 @@ static void summary_row(FILE *f, const paper_study *s, int is, const rb_paper_ca
             field(b[8], c->zeta_frequency), field(b[9], c->zeta_lowest), field(b[10], c->inertia),
             field(b[11], done ? 1e3 * c->max_tip : NAN), field(b[12], done ? 1e3 * c->tip_mean : NAN),
             field(b[13], done ? 1e3 * c->tip_amplitude : NAN), field(b[14], done ? NAN : c->t_stop),
-            c->diverged ? "diverged" : c->stopped ? "stopped" : "complete", note);
+            paper_run_word(c), note);
 }
 
 int paper_write_summary(FILE *f, void *ctx)
@@ -365,22 +386,24 @@ int paper_write_speed(FILE *f, void *ctx)
     long n[RB_PAPER_KINDS], rows = 0;
     char buf[CSV_DOUBLE_SIZE];
 
+    /* A column for every case of the speed; one not run (an interrupted study) has no cells. */
     fputs("t_s", f);
     for (int k = 0; k < RB_PAPER_KINDS; k++) {
-        tip[k] = PAPER_CASE(s, x->ispeed, k)->used ? rb_paper_tip(s->lib, x->ispeed, k, &n[k]) : NULL;
-        if (tip[k]) {
+        int used = PAPER_CASE(s, x->ispeed, k)->used;
+        n[k] = 0;
+        tip[k] = used ? rb_paper_tip(s->lib, x->ispeed, k, &n[k]) : NULL;
+        if (used)
             fprintf(f, ",tip_case%s_mm", rb_paper_kind_name(k));
-            rows = n[k] > rows ? n[k] : rows;
-        }
+        rows = n[k] > rows ? n[k] : rows;
     }
     fputc('\n', f);
     for (long r = 0; r < rows; r++) {
         fputs(field(buf, paper_output_time(s, r)), f);
         for (int k = 0; k < RB_PAPER_KINDS; k++) {
-            if (!tip[k])
+            if (!PAPER_CASE(s, x->ispeed, k)->used)
                 continue;
             fputc(',', f);
-            if (r < n[k] && isfinite(tip[k][r]))
+            if (tip[k] && r < n[k] && isfinite(tip[k][r]))
                 fputs(field(buf, 1e3 * tip[k][r]), f);
         }
         fputc('\n', f);

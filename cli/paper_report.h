@@ -23,9 +23,17 @@ typedef struct paper_study {
     int show_progress;
     int is_paper;          /* the paper's own system and gains (no model given) */
     const char *system;    /* "Table 1 system" or "model FILE" */
+    int interrupted;       /* SIGINT/SIGTERM: the files written are partial results */
 } paper_study;
 
 #define PAPER_CASE(s, is, k) (&(s)->cases[(is) * RB_PAPER_KINDS + (k)])
+
+/** A case's run in words (summary.csv's `run`): "complete", "diverged", "stopped" (although its
+ *  loop is not unstable), "cancelled" (by SIGINT/SIGTERM, its rows so far kept) or "not run"
+ *  (the study was interrupted before it started). */
+const char *paper_run_word(const rb_paper_case *c);
+/** Whether the case's run reached the end (the window's numbers exist). */
+int paper_run_complete(const rb_paper_case *c);
 
 void paper_print_header(const paper_study *s);
 /** "ideal (continuous) controllers" or "digital controllers (sample time T s, delay D s)" */

@@ -1169,7 +1169,8 @@ rb_status rb_paper_tune_speed(rb_paper *s, int is, rb_error *err);
  * Step 4: the run of one case (after steps 2 and 3; a case that is not used returns RB_OK and
  * does nothing). A run that stops (integrator, or |tip| beyond the beam length) is a finding:
  * diverged when its loop is unstable, stopped otherwise; RB_OK either way. A non-zero return of
- * progress cancels (RB_ERR_CANCELLED).
+ * progress cancels: RB_ERR_CANCELLED, the case marked cancelled (rb_paper_case.cancelled) with
+ * the rows computed up to there kept (rb_paper_tip).
  */
 rb_status rb_paper_simulate_case(rb_paper *s, int is, rb_paper_kind k, rb_progress_fn progress, void *user,
                                  rb_error *err);
@@ -1190,8 +1191,11 @@ typedef struct rb_paper_case {
     rb_status status;            /**< of rb_sim_run */
     int diverged;                /**< stopped early and the loop is unstable */
     int stopped;                 /**< stopped early although the loop is not unstable */
+    int cancelled;               /**< the progress callback cancelled the run (RB_ERR_CANCELLED):
+                                      neither diverged nor stopped; its rows up to t_stop kept */
     int over_limit;              /**< the stop was |tip| beyond the beam length */
-    double t_stop;               /**< [s] where it stopped (NaN: complete) */
+    double t_stop;               /**< [s] where it stopped; cancelled: the last output time
+                                      kept (NaN: complete, or never run) */
     long rows;                   /**< output samples (t = k step, k < rows) */
     double max_tip;              /**< [m] largest |tip| over the window (NaN unless complete) */
     double tip_mean;             /**< [m] mean tip over the window (NaN unless complete) */

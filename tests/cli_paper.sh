@@ -210,4 +210,16 @@ expect_eq "model summary: case 2 g3 from the model" "$(summary_field 4.5 2 mef_g
 expect_eq "model summary: rows" "$(tail -n +2 "$mdir/summary.csv" | grep -c .)" 3
 expect_in "model stdout: model's gains" "$out" "model's MEF gains (15, 15, 10)"
 
+# The most speeds --speeds takes (8): 19 files (2 per speed), all written; the 4.5 rad/s
+# histories are those of the one-speed study above (a speed's cases do not depend on the others).
+edir="$tmp/eight"
+run paper --set mesh.elements=10 --set mef.g1=15 --set mef.g2=15 --set mef.g3=10 --speeds 4.5,1,2,3,5,6,7,8 \
+    -o "$edir" --quiet
+expect_rc "paper with 8 speeds" 0
+expect_eq "8 speeds: speed files" "$(compgen -G "$edir/speed_*.csv" | wc -l)" 8
+expect_eq "8 speeds: figures" "$(compgen -G "$edir/tip_speed_*.png" | wc -l)" 8
+if cmp -s "$mdir/speed_4.5.csv" "$edir/speed_4.5.csv"; then pass; else
+    fail "8 speeds: the 4.5 rad/s tip histories differ from the one-speed study's"
+fi
+
 finish

@@ -171,6 +171,56 @@ static void test_study_steps(void **state)
     rb_paper_destroy(s);
 }
 
+/* rb_progress_fn: cancels once the run is past the fraction *user. */
+static int cancel_after(void *user, double fraction) { return fraction > *(const double *)user; }
+
+/* A run cancelled by its progress callback is marked cancelled (not diverged, not stopped), says
+ * where, and keeps its rows: the same values as the complete run of the same case in a second
+ * study, up to there. */
+static void test_cancelled_run(void **state)
+{
+    rb_params p;
+    rb_paper_options o;
+    rb_paper *s = NULL, *ref = NULL;
+    rb_paper_case c, cr;
+    rb_error err = {RB_OK, ""};
+    double at = 0.4;
+    long rows = 0, rows_ref = 0;
+    const double *tip, *tip_ref;
+    (void)state;
+
+    study_setup(&p, &o);
+    assert_int_equal(rb_paper_create(&p, &o, &s, NULL), RB_OK);
+    assert_int_equal(rb_paper_create(&p, &o, &ref, NULL), RB_OK);
+    assert_int_equal(rb_paper_analyse_speed(s, 0, NULL), RB_OK);
+    assert_int_equal(rb_paper_analyse_speed(ref, 0, NULL), RB_OK);
+    assert_int_equal(rb_paper_simulate_case(s, 0, RB_PAPER_CASE_1, cancel_after, &at, &err), RB_ERR_CANCELLED);
+    assert_int_equal(err.status, RB_ERR_CANCELLED);
+    assert_int_equal(rb_paper_get_case(s, 0, RB_PAPER_CASE_1, &c), RB_OK);
+    assert_true(c.simulated && c.cancelled && !c.diverged && !c.stopped && !c.over_limit);
+    assert_int_equal(c.status, RB_ERR_CANCELLED);
+    assert_true(isnan(c.max_tip) && isnan(c.tip_amplitude));
+    tip = rb_paper_tip(s, 0, RB_PAPER_CASE_1, &rows);
+    assert_non_null(tip);
+    assert_true(rows >= 2 && rows < 51); /* 0.5 s, output every 0.01 s: 51 when complete */
+    assert_true(fabs(c.t_stop - (double)(rows - 1) * o.step) < 1e-12);
+    assert_true(c.t_stop >= at * o.duration - 2 * o.step - 1e-12 && c.t_stop < o.duration);
+    /* The reference: the same case, run to the end (cancelled = 0 again on a complete run). */
+    assert_int_equal(rb_paper_simulate_case(ref, 0, RB_PAPER_CASE_1, NULL, NULL, NULL), RB_OK);
+    assert_int_equal(rb_paper_get_case(ref, 0, RB_PAPER_CASE_1, &cr), RB_OK);
+    assert_true(!cr.cancelled && isnan(cr.t_stop));
+    tip_ref = rb_paper_tip(ref, 0, RB_PAPER_CASE_1, &rows_ref);
+    assert_int_equal(rows_ref, 51);
+    for (long r = 0; r < rows; r++)
+        assert_true(fabs(tip[r] - tip_ref[r]) <= 1e-12 * fabs(tip_ref[r]) + 1e-15);
+    /* Running the cancelled case again completes it. */
+    assert_int_equal(rb_paper_simulate_case(s, 0, RB_PAPER_CASE_1, NULL, NULL, NULL), RB_OK);
+    assert_int_equal(rb_paper_get_case(s, 0, RB_PAPER_CASE_1, &c), RB_OK);
+    assert_true(!c.cancelled && isnan(c.t_stop) && c.rows == 51);
+    rb_paper_destroy(s);
+    rb_paper_destroy(ref);
+}
+
 static void test_bad_options(void **state)
 {
     rb_params p;
@@ -200,7 +250,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_drift_only),     cmocka_unit_test(test_decaying_sine),
         cmocka_unit_test(test_sine_and_window), cmocka_unit_test(test_study_steps),
-        cmocka_unit_test(test_bad_options),
+        cmocka_unit_test(test_cancelled_run),  cmocka_unit_test(test_bad_options),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -100,7 +100,7 @@ static rb_status prepare_slot(const rb_paper *s, paper_slot *sl)
     for (long r = 0; r < cap; r++)
         sl->tip[r] = NAN;
     sl->c.rows = 0;
-    sl->c.diverged = sl->c.stopped = sl->c.over_limit = 0;
+    sl->c.diverged = sl->c.stopped = sl->c.cancelled = sl->c.over_limit = 0;
     sl->c.t_stop = sl->c.max_tip = sl->c.tip_mean = sl->c.tip_amplitude = NAN;
     sl->c.message[0] = '\0';
     return RB_OK;
@@ -139,8 +139,13 @@ rb_status rb_paper_simulate_case(rb_paper *s, int is, rb_paper_kind k, rb_progre
         sl->c.t_stop = x.t_over;
     else if (sl->c.status == RB_ERR_SOLVER || sl->c.status == RB_ERR_NONFINITE)
         sl->c.t_stop = sl->c.stats.t_reached;
-    else
-        return case_error(s, is, k, sl->c.status, err); /* a real error (or cancelled) */
+    else {
+        if (sl->c.status == RB_ERR_CANCELLED) { /* by the caller: the rows so far are kept */
+            sl->c.cancelled = 1;
+            sl->c.t_stop = sl->c.rows > 0 ? (double)(sl->c.rows - 1) * s->o.step : 0.0;
+        }
+        return case_error(s, is, k, sl->c.status, err); /* a real error, or cancelled */
+    }
     sl->c.diverged = sl->c.verdict == RB_UNSTABLE;
     sl->c.stopped = !sl->c.diverged;
     rb_error_clear(err);
