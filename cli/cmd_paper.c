@@ -105,7 +105,7 @@ static const char usage[] =
     "  README.txt         the set-up and the findings in words\n"
     "\n"
     "SIGINT or SIGTERM (Ctrl-C) stops the study at its next step (the running\n"
-    "simulations are cancelled; a speed's stability or tuning under way finishes)\n"
+    "simulations are cancelled, a tuning stops after its current start)\n"
     "and keeps what was computed under partial names, never over the files of an\n"
     "earlier study: frequencies.csv.partial once the frequencies are done; once the\n"
     "simulations have started also summary.csv.partial (every case; run =\n"
@@ -323,6 +323,14 @@ static int write_figure(outputs *o, const char *dir, const paper_study *s, int i
 
 /* ---- the study's steps, in parallel --------------------------------------------------------- */
 
+/* rb_progress_fn of the steps without a progress argument (the tuning): SIGINT/SIGTERM cancel. */
+static int on_cancel(void *user, double fraction)
+{
+    (void)user;
+    (void)fraction;
+    return atomic_file_interrupted() != 0;
+}
+
 /* The system and the options: the paper's (no model given) or the model's. 0, or -1 (reported). */
 static int setup(paper_study *s, paper_args *a)
 {
@@ -353,12 +361,13 @@ static int setup(paper_study *s, paper_args *a)
     }
     if ((st = rb_paper_create(&s->p, &s->o, &s->lib, &err)) != RB_OK)
         return cli_fail_lib(st, &err) ? -1 : -1;
+    rb_paper_set_cancel(s->lib, on_cancel, NULL);
     return 0;
 }
 
 /* Steps 2 and 3, the speeds in parallel; the first failure (in speed order) is reported. After
- * SIGINT/SIGTERM no further speed starts (the ones under way finish: these steps take no
- * callback). 0, 1 interrupted, or -1 (reported). */
+ * SIGINT/SIGTERM no further speed starts, and a tuning under way stops after its current start
+ * (on_cancel). 0, 1 interrupted, or -1 (reported). */
 static int analyse_and_tune(paper_study *s, double *t_stab, double *t_tune)
 {
     rb_status st[RB_PAPER_MAX_SPEEDS];

@@ -1163,8 +1163,17 @@ rb_status rb_paper_frequencies(rb_paper *s, rb_error *err);
  *  largest stable g3 and case 2b. */
 rb_status rb_paper_analyse_speed(rb_paper *s, int is, rb_error *err);
 /** Step 3 (options.tune): rb_tune of the MEF gains at speed is (after step 2), the paper's gains
- *  evaluated the same way, and the tuned case's stability. No stable gains is a finding (RB_OK). */
+ *  evaluated the same way, and the tuned case's stability. No stable gains is a finding (RB_OK).
+ *  Cancelled by the check of rb_paper_set_cancel: RB_ERR_CANCELLED, the speed not tuned. */
 rb_status rb_paper_tune_speed(rb_paper *s, int is, rb_error *err);
+/**
+ * A cancel check for the steps that take no progress argument: rb_paper_tune_speed calls
+ * check(user, fraction) after each start of its rb_tune (fraction: the share of the starts
+ * done), and a non-zero return cancels that speed's tuning (RB_ERR_CANCELLED). The check may be
+ * called from several threads at once (the per-speed steps in parallel threads). check NULL:
+ * none (the default). rb_paper_simulate_case takes its own progress argument.
+ */
+rb_status rb_paper_set_cancel(rb_paper *s, rb_progress_fn check, void *user);
 /**
  * Step 4: the run of one case (after steps 2 and 3; a case that is not used returns RB_OK and
  * does nothing). A run that stops (integrator, or |tip| beyond the beam length) is a finding:

@@ -43,22 +43,25 @@ inodes() { for n in $NAMES; do [ -e "$1/$n" ] && echo "$n $(stat -c %i "$1/$n")"
 ref="$tmp/ref"
 run "${STUDY[@]}" -o "$ref"
 expect_rc "the complete reference study" 0
-per_run=$(sed -n 's/.* \([0-9]*\) simulations \([0-9.]*\) s on .*/\1 \2/p' "$tmp/stderr" |
-    awk '$1 > 0 { printf "%.3f", $2 / $1 }')
-[ -n "$per_run" ] || per_run=0.2
+# The simulations' wall time: an interrupt after 40 % of it finds the slow runs (case 1, first)
+# of the first speed done and the others under way or not started.
+t_sims=$(sed -n 's/.* simulations \([0-9.]*\) s on .*/\1/p' "$tmp/stderr")
+[ -n "$t_sims" ] || t_sims=1
 
-# interrupt SIG DIR DELAY: runs the study into DIR and sends SIG DELAY s after the simulations
-# started (the marker on stdout); sets rc, out, err.
+# interrupt SIG DIR DELAY [MARK ARGS...]: runs the study (ARGS: another) into DIR and sends SIG
+# DELAY s after MARK appeared on stdout (default: the simulations started); sets rc, out, err.
 interrupt() {
-    local sig=$1 dir=$2 delay=$3 pid k
+    local sig=$1 dir=$2 delay=$3 mark=${4:-$MARKER} pid k
+    local args=("${STUDY[@]}")
+    [ $# -gt 4 ] && args=("${@:5}")
     : >"$tmp/stdout"
     # timeout(1) starts the tool with SIGINT at its default (a background job of a script
     # would ignore it) and passes the signal on.
-    timeout --preserve-status -s KILL "$run_timeout" "$bin" "${STUDY[@]}" -o "$dir" \
+    timeout --preserve-status -s KILL "$run_timeout" "$bin" "${args[@]}" -o "$dir" \
         </dev/null >"$tmp/stdout" 2>"$tmp/stderr" &
     pid=$!
     for ((k = 0; k < 6000; k++)); do
-        grep -qF -- "$MARKER" "$tmp/stdout" && break
+        grep -qF -- "$mark" "$tmp/stdout" && break
         kill -0 "$pid" 2>/dev/null || break
         sleep 0.01
     done
@@ -84,7 +87,7 @@ count_runs() {
 # inodes of DIR's complete-named files before the last try) and $tmp/summary.before.
 interrupt_mid() {
     local sig=$1 dir=$2 delay attempt f u n
-    delay=$(awk -v r="$per_run" 'BEGIN { printf "%.3f", 1.5 * r }')
+    delay=$(awk -v t="$t_sims" 'BEGIN { printf "%.3f", 0.4 * t }')
     for attempt in 1 2 3 4 5; do
         before=$(inodes "$dir")
         rm -f "$tmp/summary.before"
@@ -97,7 +100,7 @@ interrupt_mid() {
         if [ "$rc" -eq 0 ] || [ "$u" -eq 0 ]; then # too late
             delay=$(awk -v d="$delay" 'BEGIN { printf "%.3f", d / 2 }')
         else # too early (or nothing kept: the checks say so after the last try)
-            delay=$(awk -v d="$delay" 'BEGIN { printf "%.3f", 2 * d + 0.05 }')
+            delay=$(awk -v d="$delay" 'BEGIN { printf "%.3f", 1.6 * d + 0.05 }')
         fi
         for n in $NAMES; do rm -f "$dir/$(partial_of "$n")"; done
         if [ "$rc" -eq 0 ] && [ -z "$before" ]; then # as it was: without a study
@@ -174,6 +177,21 @@ check_partial() {
     expect_absent "$name: no README.txt.partial (the findings need every run)" "$dir/README.txt.partial"
     if compgen -G "$dir/*.tmp.*" >/dev/null; then fail "$name: temporary files left: $(compgen -G "$dir/*.tmp.*")"; else pass; fi
 }
+
+# ---- SIGINT during the tuning: the frequencies are kept, the tuning stops -------------------
+# 40 elements: the tuning of one speed takes several of its starts' time; the frequency table
+# (on max(40, mesh.elements) elements) is the reference's at rest and at 1 rad/s.
+fdir="$tmp/early"
+interrupt INT "$fdir" 0.05 "difference is in mode" paper --set mesh.elements=40 --speeds 1
+expect_rc "SIGINT during the tuning" 130
+expect_err "SIGINT during the tuning" \
+    "rotbeam: paper interrupted (SIGINT) during the stability analysis and tuning: the natural frequencies kept in $fdir/frequencies.csv.partial"
+expect_eq "SIGINT during the tuning: one line on stderr" "$(grep -c . "$tmp/stderr")" 1
+expect_eq "SIGINT during the tuning: the files" "$(cd "$fdir" 2>/dev/null && ls)" "frequencies.csv.partial"
+expect_eq "SIGINT during the tuning: the frequencies" \
+    "$(awk -F, '$2 + 0 <= 1' "$fdir/frequencies.csv.partial" 2>/dev/null | cut -d, -f1-5)" \
+    "$(awk -F, '$2 + 0 <= 1' "$ref/frequencies.csv" | cut -d, -f1-5)"
+expect_absent "SIGINT during the tuning: no summary" "$fdir/summary.csv.partial"
 
 # ---- SIGINT into a directory without a study: nothing complete-named appears -----------------
 dir="$tmp/study"

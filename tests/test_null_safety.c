@@ -282,6 +282,7 @@ static rb_status locus_setup(void *u, double value, rb_params *p, rb_analysis_op
     X(rb_paper_frequencies, INV(rb_paper_frequencies(NULL, NULL)))                                     \
     X(rb_paper_analyse_speed, INV(rb_paper_analyse_speed(NULL, 0, NULL)))                              \
     X(rb_paper_tune_speed, INV(rb_paper_tune_speed(NULL, 0, NULL)))                                    \
+    X(rb_paper_set_cancel, INV(rb_paper_set_cancel(NULL, NULL, NULL)))                                 \
     X(rb_paper_simulate_case, INV(rb_paper_simulate_case(NULL, 0, RB_PAPER_CASE_1, NULL, NULL, NULL))) \
     X(rb_paper_run, INV(rb_paper_run(NULL, NULL, NULL, NULL)))                                         \
     X(rb_paper_get_case, rb_paper_case pc; INV(rb_paper_get_case(NULL, 0, RB_PAPER_CASE_1, &pc));      \

@@ -221,6 +221,54 @@ static void test_cancelled_run(void **state)
     rb_paper_destroy(ref);
 }
 
+/* rb_progress_fn: counts its calls (user: an int) and cancels at the first. */
+static int cancel_first(void *user, double fraction)
+{
+    (void)fraction;
+    ++*(int *)user;
+    return 1;
+}
+
+/* The cancel check of rb_paper_set_cancel stops a speed's tuning after the first of its starts;
+ * without it the same speed is tuned as in a study that never had one. */
+static void test_cancelled_tuning(void **state)
+{
+    rb_params p;
+    rb_paper_options o;
+    rb_paper *s = NULL, *ref = NULL;
+    rb_paper_speed_result r, rr;
+    rb_paper_case ct;
+    rb_error err = {RB_OK, ""};
+    int calls = 0;
+    (void)state;
+
+    study_setup(&p, &o);
+    o.tune = 1;
+    o.tune_starts = 3;
+    o.tune_max_evals = 40;
+    assert_int_equal(rb_paper_create(&p, &o, &s, NULL), RB_OK);
+    assert_int_equal(rb_paper_create(&p, &o, &ref, NULL), RB_OK);
+    assert_int_equal(rb_paper_analyse_speed(s, 0, NULL), RB_OK);
+    assert_int_equal(rb_paper_analyse_speed(ref, 0, NULL), RB_OK);
+    assert_int_equal(rb_paper_set_cancel(s, cancel_first, &calls), RB_OK);
+    assert_int_equal(rb_paper_tune_speed(s, 0, &err), RB_ERR_CANCELLED);
+    assert_int_equal(err.status, RB_ERR_CANCELLED);
+    assert_int_equal(calls, 1); /* after the first start, not after all three */
+    assert_int_equal(rb_paper_get_case(s, 0, RB_PAPER_CASE_TUNED, &ct), RB_OK);
+    assert_false(ct.used);
+    assert_int_equal(rb_paper_set_cancel(s, NULL, NULL), RB_OK);
+    assert_int_equal(rb_paper_tune_speed(s, 0, NULL), RB_OK);
+    assert_int_equal(rb_paper_tune_speed(ref, 0, NULL), RB_OK);
+    assert_int_equal(rb_paper_get_speed(s, 0, &r), RB_OK);
+    assert_int_equal(rb_paper_get_speed(ref, 0, &rr), RB_OK);
+    assert_int_equal(r.tune_found, rr.tune_found);
+    for (int k = 0; k < 3 && rr.tune_found; k++)
+        assert_true(r.tuned[k] == rr.tuned[k]);
+    assert_int_equal(calls, 1);
+    rb_paper_destroy(s);
+    rb_paper_destroy(ref);
+}
+
 static void test_bad_options(void **state)
 {
     rb_params p;
@@ -250,7 +298,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_drift_only),     cmocka_unit_test(test_decaying_sine),
         cmocka_unit_test(test_sine_and_window), cmocka_unit_test(test_study_steps),
-        cmocka_unit_test(test_cancelled_run),  cmocka_unit_test(test_bad_options),
+        cmocka_unit_test(test_cancelled_run),  cmocka_unit_test(test_cancelled_tuning),
+        cmocka_unit_test(test_bad_options),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -139,7 +139,7 @@ static rb_status tune(rb_paper *s, int is, rb_error *err)
     for (int k = 0; k < 3 && st == RB_OK; k++)
         rb_tune_get_gain(t, k, NULL, NULL, &r->tune_upper[k]);
     if (st == RB_OK)
-        st = rb_tune_run(t, NULL, NULL, &best, err);
+        st = rb_tune_run(t, s->cancel, s->cancel_user, &best, err); /* cancel: after a start */
     r->tune_found = st == RB_OK;
     if (st == RB_ERR_NOCONV) /* no stable gains within the bounds: a finding */
         st = RB_OK;

@@ -20,6 +20,8 @@ struct rb_paper {
     /* [hub][0: rest, 1 + is][mode]: freq_elements and the runs' mesh */
     double w[2][RB_PAPER_MAX_SPEEDS + 1][RB_PAPER_MAX_MODES];
     double w_sim[2][RB_PAPER_MAX_SPEEDS + 1][RB_PAPER_MAX_MODES];
+    rb_progress_fn cancel; /* rb_paper_set_cancel (NULL: none) */
+    void *cancel_user;
 };
 
 /* The simulation options of case k at speed is, with MEF gain g3 (the MEF cases). */

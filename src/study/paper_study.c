@@ -169,6 +169,15 @@ void rb_paper_destroy(rb_paper *s)
     free(s);
 }
 
+rb_status rb_paper_set_cancel(rb_paper *s, rb_progress_fn check, void *user)
+{
+    if (!s)
+        return RB_ERR_INVALID;
+    s->cancel = check;
+    s->cancel_user = user;
+    return RB_OK;
+}
+
 /* ---- step 1: frequencies ------------------------------------------------------------------ */
 
 static rb_status campbell_into(const rb_paper *s, int elements, rb_hub_bc hub, const double *speeds,
