@@ -17,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "args.h"
 #include "atomic_file.h"
@@ -106,14 +107,15 @@ static const char usage[] =
     "\n"
     "SIGINT or SIGTERM (Ctrl-C) stops the study at its next step (the running\n"
     "simulations are cancelled, a tuning stops after its current start)\n"
-    "and keeps what was computed under partial names, never over the files of an\n"
-    "earlier study: frequencies.csv.partial once the frequencies are done; once the\n"
+    "and keeps what was computed under partial names, never over the files of a\n"
+    "complete study: frequencies.csv.partial once the frequencies are done; once the\n"
     "simulations have started also summary.csv.partial (every case; run =\n"
     "cancelled, with stopped_at_s the last time kept, or not run),\n"
     "speed_<S>.csv.partial (the rows computed; empty cells for the rest) and the\n"
     "figures as <NAME>.partial.png; README.txt.partial only when every run had\n"
-    "finished. One line on stderr says what was kept where. A complete study\n"
-    "removes the stale .partial files of its own file names.\n"
+    "finished; the other .partial files of the study's names (an earlier\n"
+    "interrupted study's) are removed. One line on stderr says what was kept where.\n"
+    "A complete study removes the stale .partial files of its own file names.\n"
     "\n"
     "Exit status: 0 the study completed (unstable cases are a finding); 1 a real\n"
     "error (cannot write, bad model, library failure, a run stopped although its\n"
@@ -571,9 +573,44 @@ static void kept_words(const paper_study *s, const char *dir, paper_stage stage,
                  "(<NAME>.partial.png for a figure)", dir);
 }
 
+/* Whether `o` holds an output to be kept as `partial`. */
+static int holds_partial(const outputs *o, const char *partial)
+{
+    for (int k = 0; k < o->n; k++)
+        if (o->item[k].file && o->item[k].partial && strcmp(o->item[k].partial, partial) == 0)
+            return 1;
+    return 0;
+}
+
+/* Removes from DIR the partial results of the study's file names that `o` will not keep: those
+ * of an earlier interrupted study would not go with the ones kept now. */
+static void remove_other_partials(const outputs *o, const char *dir, const paper_study *s)
+{
+    char names[3 + 2 * RB_PAPER_MAX_SPEEDS][64], sp[32];
+    int n = 0;
+    snprintf(names[n++], sizeof names[0], "frequencies.csv");
+    snprintf(names[n++], sizeof names[0], "summary.csv");
+    snprintf(names[n++], sizeof names[0], "README.txt");
+    for (int is = 0; is < s->o.nspeeds; is++) {
+        paper_speed_text(sp, sizeof sp, s->o.speeds[is].speed);
+        snprintf(names[n++], sizeof names[0], "speed_%s.csv", sp);
+        figure_name(s, is, names[n++], sizeof names[0]);
+    }
+    for (int k = 0; k < n; k++) {
+        char *path = join(dir, names[k]);
+        size_t len = strlen(names[k]);
+        char *partial = path ? outputs_partial_name(path, len > 4 && strcmp(names[k] + len - 4, ".png") == 0) : NULL;
+        if (partial && !holds_partial(o, partial))
+            (void)unlink(partial);
+        free(partial);
+        free(path);
+    }
+}
+
 /* After SIGINT/SIGTERM: the files of what was computed (written here unless `written`) are kept
- * as NAME.partial, never over the files of a complete study; one line says when the study
- * stopped and what was kept where. Returns CLI_EXIT_INTERRUPTED. */
+ * as NAME.partial, never over the files of a complete study, and the other NAME.partial files of
+ * the study's names are removed; one line says when the study stopped and what was kept where.
+ * Returns CLI_EXIT_INTERRUPTED. */
 static int keep_interrupted(job *j, const char *dir, paper_study *s, const paper_times *tm, int written)
 {
     char list[4096] = "", words[1400] = "nothing was computed; no file written";
@@ -585,6 +622,7 @@ static int keep_interrupted(job *j, const char *dir, paper_study *s, const paper
         snprintf(words, sizeof words, "the partial results could not be written (above)");
     } else if (tm->stage > STAGE_NONE) {
         opened = j->out.n;
+        remove_other_partials(&j->out, dir, s);
         kept = outputs_keep_partial(&j->out, list, sizeof list);
         kept_words(s, dir, tm->stage, words, sizeof words);
         if (kept < opened) /* the reason a file was lost */

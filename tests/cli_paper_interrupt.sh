@@ -182,16 +182,22 @@ check_partial() {
 # 40 elements: the tuning of one speed takes several of its starts' time; the frequency table
 # (on max(40, mesh.elements) elements) is the reference's at rest and at 1 rad/s.
 fdir="$tmp/early"
+mkdir -p "$fdir"
+for n in summary.csv.partial tip_speed_1.partial.png speed_1.csv.partial speed_9.csv.partial; do
+    echo "an earlier interrupted study's" >"$fdir/$n"
+done
 interrupt INT "$fdir" 0.05 "difference is in mode" paper --set mesh.elements=40 --speeds 1
 expect_rc "SIGINT during the tuning" 130
 expect_err "SIGINT during the tuning" \
     "rotbeam: paper interrupted (SIGINT) during the stability analysis and tuning: the natural frequencies kept in $fdir/frequencies.csv.partial"
 expect_eq "SIGINT during the tuning: one line on stderr" "$(grep -c . "$tmp/stderr")" 1
-expect_eq "SIGINT during the tuning: the files" "$(cd "$fdir" 2>/dev/null && ls)" "frequencies.csv.partial"
+# The earlier study's partial files of this study's names would not go with the new
+# frequencies: removed; another name (speed 9) is left alone.
+expect_eq "SIGINT during the tuning: the files" "$(cd "$fdir" 2>/dev/null && echo *)" \
+    "frequencies.csv.partial speed_9.csv.partial"
 expect_eq "SIGINT during the tuning: the frequencies" \
     "$(awk -F, '$2 + 0 <= 1' "$fdir/frequencies.csv.partial" 2>/dev/null | cut -d, -f1-5)" \
     "$(awk -F, '$2 + 0 <= 1' "$ref/frequencies.csv" | cut -d, -f1-5)"
-expect_absent "SIGINT during the tuning: no summary" "$fdir/summary.csv.partial"
 
 # ---- SIGINT into a directory without a study: nothing complete-named appears -----------------
 dir="$tmp/study"
