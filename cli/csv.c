@@ -353,6 +353,17 @@ static trip decide(uint64_t m, int s, long double ax, long double half, const bi
     return t == UNSURE ? reads_back_exact(m, s, x) : t;
 }
 
+/* Whether long double arithmetic keeps its 64-bit significand here: not under an emulator that
+   computes x87 operations in double precision (valgrind does), nor with the x87 precision control
+   set to 53 bits; the fast path's margins assume it, so without it every value takes the slow,
+   exact path. Checked at every call (two volatile loads and an addition): a library may change
+   the precision control at any time. */
+static int extended_precision(void)
+{
+    volatile long double one = 1.0L, tiny = 0x1p-63L;
+    return one + tiny != one;
+}
+
 /* 0 when the shortest text of x (finite, non-zero, normal) is in buf; else the number of
    digits from which the slow path must try (the fast path proved that fewer do not read back). */
 static int fast(char buf[CSV_DOUBLE_SIZE], double x)
@@ -362,6 +373,8 @@ static int fast(char buf[CSV_DOUBLE_SIZE], double x)
                                        100000000000ULL, 1000000000000ULL, 10000000000000ULL,
                                        100000000000000ULL, 1000000000000000ULL, 10000000000000000ULL,
                                        100000000000000000ULL};
+    if (!extended_precision())
+        return 15;
     const long double ax = fabsl((long double)x);
     int power_of_two, x10;
     const int e2 = binary_exponent(x, &power_of_two), negative = x < 0;

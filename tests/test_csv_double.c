@@ -189,6 +189,30 @@ static void test_simulation_sizes(void **state)
     assert_string_equal(csv_double(buf, 5e-324), "5e-324");
 }
 
+#if defined(__GLIBC__) && (defined(__x86_64__) || defined(__i386__))
+#include <fpu_control.h>
+/* With the x87 precision control at 53 bits (as some libraries and emulators such as valgrind
+   leave it), the fast path's extended-precision margins do not hold: the text must still be the
+   shortest round trip (csv_double then takes its exact path). */
+static void test_x87_at_double_precision(void **state)
+{
+    (void)state;
+    fpu_control_t saved, cw;
+    _FPU_GETCW(saved);
+    cw = (fpu_control_t)((saved & ~_FPU_EXTENDED) | _FPU_DOUBLE);
+    _FPU_SETCW(cw);
+    uint64_t s = 4242;
+    for (int i = 0; i < 3000; i++) {
+        const double u = (double)(next_random(&s) >> 11) / 9007199254740992.0;
+        const double mag = pow(10.0, -25.0 + 33.0 * (double)(next_random(&s) >> 11) / 9007199254740992.0);
+        check((2 * u - 1) * mag);
+    }
+    _FPU_SETCW(saved);
+}
+#else
+static void test_x87_at_double_precision(void **state) { skip(); }
+#endif
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -196,6 +220,7 @@ int main(void)
         cmocka_unit_test(test_powers_of_two),
         cmocka_unit_test(test_short_decimals),
         cmocka_unit_test(test_simulation_sizes),
+        cmocka_unit_test(test_x87_at_double_precision),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
