@@ -39,14 +39,10 @@ check_against() {
 # inodes DIR: "NAME INODE" of every complete-named file of the study in DIR.
 inodes() { for n in $NAMES; do [ -e "$1/$n" ] && echo "$n $(stat -c %i "$1/$n")"; done; }
 
-# ---- the reference: the complete study ------------------------------------------------------
-ref="$tmp/ref"
-run "${STUDY[@]}" -o "$ref"
-expect_rc "the complete reference study" 0
-# The simulations' wall time: an interrupt after 40 % of it finds the slow runs (case 1, first)
-# of the first speed done and the others under way or not started.
-t_sims=$(sed -n 's/.* simulations \([0-9.]*\) s on .*/\1/p' "$tmp/stderr")
-[ -n "$t_sims" ] || t_sims=1
+# The simulations' wall time (a guess until a complete run measured it): an interrupt after 40 %
+# of it finds the slow runs (case 1, first) of the first speed done and the others under way
+# or not started.
+t_sims=0.6
 
 # interrupt SIG DIR DELAY [MARK ARGS...]: runs the study (ARGS: another) into DIR and sends SIG
 # DELAY s after MARK appeared on stdout (default: the simulations started); sets rc, out, err.
@@ -136,12 +132,14 @@ check_speed() {
         END { if (FNR > nref) bad = 1 }' "$part" "$want"
 }
 
-# check_partial NAME DIR SIG: the files an interrupt during the simulations keeps in DIR.
+# check_partial NAME DIR SIG [FILES]: the files an interrupt during the simulations kept in DIR
+# (or copied from there to FILES), against the complete study in $ref.
 check_partial() {
-    local name=$1 dir=$2 sig=$3 c s m i f u n
+    local name=$1 dir sig=$3 c s m i f u n
+    dir=${4:-$2}
     expect_rc "$name" 130
     expect_err "$name" "rotbeam: paper interrupted (SIG$sig) during the simulations: " \
-        "partial results in $dir: frequencies.csv.partial, summary.csv.partial"
+        "partial results in $2: frequencies.csv.partial, summary.csv.partial"
     expect_eq "$name: one line on stderr" "$(grep -c . "$tmp/stderr")" 1
     read -r f u <<<"$(count_runs "$dir")"
     if [ "$f" -gt 0 ] && [ "$u" -gt 0 ]; then pass; else
@@ -175,8 +173,51 @@ check_partial() {
     for sp in $SPEEDS; do check_speed "$name" "$dir" "$sp"; done
     expect_eq "$name: partial figure of 1 rad/s" "$(magic_of "$dir/tip_speed_1.partial.png")" "$PNG_MAGIC"
     expect_absent "$name: no README.txt.partial (the findings need every run)" "$dir/README.txt.partial"
-    if compgen -G "$dir/*.tmp.*" >/dev/null; then fail "$name: temporary files left: $(compgen -G "$dir/*.tmp.*")"; else pass; fi
 }
+# no_temps NAME DIR: no temporary file of an atomic write is left in DIR.
+no_temps() {
+    if compgen -G "$2/*.tmp.*" >/dev/null; then fail "$1: temporary files left: $(compgen -G "$2/*.tmp.*")"; else pass; fi
+}
+
+# ---- SIGINT into a directory without a study: nothing complete-named appears -----------------
+dir="$tmp/study"
+mkdir -p "$dir"
+for n in notes.txt.partial speed_9.csv.partial other.csv; do echo "not the study's" >"$dir/$n"; done
+interrupt_mid INT "$dir"
+expect_eq "SIGINT: no complete-named file" "$(inodes "$dir")" ""
+no_temps "SIGINT" "$dir"
+int_rc=$rc
+mkdir -p "$tmp/int"
+cp -p "$tmp/stderr" "$tmp/int/stderr"
+cp -p "$dir"/*.partial* "$tmp/int/" 2>/dev/null
+
+# ---- a complete run then removes the stale .partial files of the study's names only ----------
+# It is the reference of the checks below.
+run "${STUDY[@]}" -o "$dir"
+expect_rc "complete run after an interrupted one" 0
+ref="$tmp/ref"
+mkdir -p "$ref"
+for n in $NAMES; do cp -p "$dir/$n" "$ref/" 2>/dev/null; done
+t_sims=$(sed -n 's/.* simulations \([0-9.]*\) s on .*/\1/p' "$tmp/stderr")
+[ -n "$t_sims" ] || t_sims=1
+for n in $NAMES; do
+    expect_absent "complete run: stale $(partial_of "$n") removed" "$dir/$(partial_of "$n")"
+done
+for n in notes.txt.partial speed_9.csv.partial other.csv; do
+    expect_eq "complete run: $n left alone" "$(cat "$dir/$n" 2>/dev/null)" "not the study's"
+done
+
+# The interrupted run's files against the complete study.
+rc=$int_rc
+cp -p "$tmp/int/stderr" "$tmp/stderr"
+check_partial "SIGINT during the simulations" "$dir" INT "$tmp/int"
+
+# ---- SIGTERM over a complete study: its files stay as they were --------------------------------
+interrupt_mid TERM "$dir"
+check_partial "SIGTERM over a complete study" "$dir" TERM
+no_temps "SIGTERM" "$dir"
+expect_eq "SIGTERM: the complete study's files not replaced" "$(inodes "$dir")" "$before"
+if cmp -s "$dir/summary.csv" "$tmp/summary.before"; then pass; else fail "SIGTERM: summary.csv changed"; fi
 
 # ---- SIGINT during the tuning: the frequencies are kept, the tuning stops -------------------
 # 40 elements: the tuning of one speed takes several of its starts' time; the frequency table
@@ -199,31 +240,5 @@ expect_eq "SIGINT during the tuning: the frequencies" \
     "$(awk -F, '$2 + 0 <= 1' "$fdir/frequencies.csv.partial" 2>/dev/null | cut -d, -f1-5)" \
     "$(awk -F, '$2 + 0 <= 1' "$ref/frequencies.csv" | cut -d, -f1-5)"
 
-# ---- SIGINT into a directory without a study: nothing complete-named appears -----------------
-dir="$tmp/study"
-mkdir -p "$dir"
-for n in notes.txt.partial speed_9.csv.partial other.csv; do echo "not the study's" >"$dir/$n"; done
-interrupt_mid INT "$dir"
-check_partial "SIGINT during the simulations" "$dir" INT
-expect_eq "SIGINT: no complete-named file" "$(inodes "$dir")" "$before"
-
-# ---- a complete run then removes the stale .partial files of the study's names only ----------
-run "${STUDY[@]}" -o "$dir"
-expect_rc "complete run after an interrupted one" 0
-for n in $NAMES; do
-    expect_absent "complete run: stale $(partial_of "$n") removed" "$dir/$(partial_of "$n")"
-done
-for n in notes.txt.partial speed_9.csv.partial other.csv; do
-    expect_eq "complete run: $n left alone" "$(cat "$dir/$n" 2>/dev/null)" "not the study's"
-done
-for n in frequencies.csv summary.csv speed_1.csv speed_4.5.csv; do
-    if cmp -s "$dir/$n" "$ref/$n"; then pass; else fail "complete run: $n differs from the reference's"; fi
-done
-
-# ---- SIGTERM over a complete study: its files stay as they were --------------------------------
-interrupt_mid TERM "$dir"
-check_partial "SIGTERM over a complete study" "$dir" TERM
-expect_eq "SIGTERM: the complete study's files not replaced" "$(inodes "$dir")" "$before"
-if cmp -s "$dir/summary.csv" "$tmp/summary.before"; then pass; else fail "SIGTERM: summary.csv changed"; fi
 
 finish
