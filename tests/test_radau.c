@@ -225,6 +225,25 @@ static void test_one_element_closed_form(void **state)
     }
 }
 
+/* A tighter rtol at the same atol must not give a less accurate run. RADAU5's mapping of the
+   tolerances to its order-3 estimate, rtol' = 0.1 rtol^(2/3) and atol' = atol rtol'/rtol, makes
+   atol' grow as rtol falls (46 atol at rtol 1e-8, 215 atol at 1e-10), so with the default
+   atol = 1e-8 m a 1 cm pluck became less accurate at rtol 1e-10 than at 1e-6 (measured on
+   Table 1 with 10 elements, 10 s at 3 rad/s against a modal solution: 9.6e-4 against 2.5e-4 of
+   the amplitude). Reference: the closed-form solution of the one-element beam. */
+static void test_tighter_rtol_not_worse(void **state)
+{
+    (void)state;
+    const double atol = 1e-8; /* the default */
+    const double e6 = closed_form_error(RB_MODEL_SIMPLIFIED, 1e-6, atol);
+    const double e8 = closed_form_error(RB_MODEL_SIMPLIFIED, 1e-8, atol);
+    const double e10 = closed_form_error(RB_MODEL_SIMPLIFIED, 1e-10, atol);
+    print_message("one element, atol 1e-8: max tip error %.2e (rtol 1e-6), %.2e (1e-8), %.2e (1e-10) m\n", e6, e8,
+                  e10);
+    assert_true(e8 <= 1.2 * e6);
+    assert_true(e10 <= 1.2 * e8);
+}
+
 /* ---- order of convergence at fixed steps --------------------------------------------------- */
 
 typedef struct fixed_run {
@@ -610,6 +629,7 @@ int main(void)
         cmocka_unit_test(test_tableau),
         cmocka_unit_test(test_complex_bordered_solver),
         cmocka_unit_test(test_one_element_closed_form),
+        cmocka_unit_test(test_tighter_rtol_not_worse),
         cmocka_unit_test(test_order_of_convergence),
         cmocka_unit_test(test_free_hub_conservation),
         cmocka_unit_test(test_agrees_with_bdf_kane),

@@ -68,6 +68,8 @@ enum { NIT_MAX = 7 };
 /* cut-off of the velocity filter in the error test, in units of 1 / T_beam: the second
    clamped-free bending frequency of the uniform non-rotating beam, (beta_2 L)^2 = 4.6941^2 */
 #define OMEGA_CUT 22.03
+/* below this rtol the absolute tolerance of the order-3 estimate stays at its value here */
+#define ATOL_SCALE_RTOL 1e-6
 
 struct rb_radau {
     const rb_dyn *d;
@@ -567,10 +569,13 @@ rb_status rb_radau_create(const rb_dyn *d, const double *q0, const double *w0, c
     memcpy(r->yp, w0, (size_t)N * sizeof *r->y);
     memcpy(r->yp + N, a0, (size_t)N * sizeof *r->y);
     const rb_sim_options *o = &d->o;
-    /* RADAU5's convention: the order-3 estimate is held to 0.1 rtol^(2/3), atol in proportion.
-       Velocities: atol divided by the beam's time scale sqrt(rho A L^4 / EI). */
+    /* RADAU5's convention: the order-3 estimate is held to 0.1 rtol^(2/3), atol in proportion,
+       but never looser than at rtol = ATOL_SCALE_RTOL (10 atol): in proportion alone, atol'
+       grows as rtol falls (215 atol at rtol 1e-10), and a tighter rtol at the same atol gave a
+       less accurate run. Velocities: atol divided by the beam's time scale sqrt(rho A L^4 / EI). */
     r->rtol = 0.1 * pow(o->rtol, 2.0 / 3.0);
-    const double aq = r->rtol * o->atol / o->rtol;
+    const double aq = o->rtol < ATOL_SCALE_RTOL ? 0.1 * pow(ATOL_SCALE_RTOL, -1.0 / 3.0) * o->atol
+                                                : r->rtol * o->atol / o->rtol;
     const rb_fe *fe = d->fe;
     const double Tb = sqrt(fe->rhoA * pow(fe->L, 4) / fe->EI);
     for (int i = 0; i < 2 * N; i++) r->atol[i] = i < N ? aq : aq / Tb;
