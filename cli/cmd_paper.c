@@ -161,29 +161,6 @@ static char *join(const char *dir, const char *name)
     return s;
 }
 
-/* Opens and abandons DIR/summary.csv and DIR/README.txt: a directory that cannot take the
- * files (or a name that is a directory, or one of the job's inputs) fails before the study. 0, or
- * -1 (reported). */
-static int probe_outputs(const char *dir, const job *j)
-{
-    static const char *const names[] = {"summary.csv", "README.txt"};
-    outputs o;
-    int rc = 0, why;
-    outputs_init(&o, "paper");
-    for (int k = 0; k < j->out.ninputs; k++)
-        outputs_input(&o, j->out.input_what[k], j->out.input[k]);
-    for (size_t k = 0; k < sizeof names / sizeof names[0] && rc == 0; k++) {
-        char *path = join(dir, names[k]);
-        if (!path)
-            rc = cli_fail("out of memory");
-        else if (!outputs_open(&o, "--dir", path, NULL, &why))
-            rc = -1;
-        free(path);
-    }
-    outputs_abort(&o);
-    return rc ? -1 : 0;
-}
-
 /* DIR/NAME as one of the outputs `o`, with its partial name (NAME.partial, or NAME.partial.png
  * for a figure, as simulate's): kept under it when the study is interrupted, and a stale one of
  * an earlier run removed when the study completes. NULL (reported) when it cannot be opened. */
@@ -257,6 +234,51 @@ static void figure_name(const paper_study *s, int is, char *buf, size_t n)
         snprintf(buf, n, "fig%d_speed_%s.png", s->o.speeds[is].figure, sp);
     else
         snprintf(buf, n, "tip_speed_%s.png", sp);
+}
+
+/* Room for the names of a study's files: frequencies.csv, summary.csv, README.txt and each
+   speed's CSV and figure. */
+#define STUDY_FILES (3 + 2 * RB_PAPER_MAX_SPEEDS)
+#define STUDY_NAME_SIZE 64
+
+/* The names of the study's files in DIR, into names; returns how many. */
+static int study_file_names(const paper_study *s, char names[STUDY_FILES][STUDY_NAME_SIZE])
+{
+    char sp[32];
+    int n = 0;
+    snprintf(names[n++], STUDY_NAME_SIZE, "frequencies.csv");
+    snprintf(names[n++], STUDY_NAME_SIZE, "summary.csv");
+    snprintf(names[n++], STUDY_NAME_SIZE, "README.txt");
+    for (int is = 0; is < s->o.nspeeds; is++) {
+        paper_speed_text(sp, sizeof sp, s->o.speeds[is].speed);
+        snprintf(names[n++], STUDY_NAME_SIZE, "speed_%s.csv", sp);
+        figure_name(s, is, names[n++], STUDY_NAME_SIZE);
+    }
+    return n;
+}
+
+/* Opens and abandons every file of the study in DIR: a directory that cannot take them (or a
+ * name that is a directory, or one of the job's inputs) fails before the study. 0, or -1
+ * (reported). */
+static int probe_outputs(const char *dir, const job *j, const paper_study *s)
+{
+    char names[STUDY_FILES][STUDY_NAME_SIZE];
+    const int n = study_file_names(s, names);
+    outputs o;
+    int rc = 0, why;
+    outputs_init(&o, "paper");
+    for (int k = 0; k < j->out.ninputs; k++)
+        outputs_input(&o, j->out.input_what[k], j->out.input[k]);
+    for (int k = 0; k < n && rc == 0; k++) {
+        char *path = join(dir, names[k]);
+        if (!path)
+            rc = cli_fail("out of memory");
+        else if (!outputs_open(&o, "--dir", path, NULL, &why))
+            rc = -1;
+        free(path);
+    }
+    outputs_abort(&o);
+    return rc ? -1 : 0;
 }
 
 typedef struct figure_data {
@@ -586,16 +608,8 @@ static int holds_partial(const outputs *o, const char *partial)
  * of an earlier interrupted study would not go with the ones kept now. */
 static void remove_other_partials(const outputs *o, const char *dir, const paper_study *s)
 {
-    char names[3 + 2 * RB_PAPER_MAX_SPEEDS][64], sp[32];
-    int n = 0;
-    snprintf(names[n++], sizeof names[0], "frequencies.csv");
-    snprintf(names[n++], sizeof names[0], "summary.csv");
-    snprintf(names[n++], sizeof names[0], "README.txt");
-    for (int is = 0; is < s->o.nspeeds; is++) {
-        paper_speed_text(sp, sizeof sp, s->o.speeds[is].speed);
-        snprintf(names[n++], sizeof names[0], "speed_%s.csv", sp);
-        figure_name(s, is, names[n++], sizeof names[0]);
-    }
+    char names[STUDY_FILES][STUDY_NAME_SIZE];
+    const int n = study_file_names(s, names);
     for (int k = 0; k < n; k++) {
         char *path = join(dir, names[k]);
         size_t len = strlen(names[k]);
@@ -730,12 +744,12 @@ static int study_run(paper_args *a)
         cli_fail("out of memory");
         goto done;
     }
-    /* Fail before the work when a figure cannot be made at all, or DIR cannot be. */
+    /* Fail before the work when a figure cannot be made at all, or DIR or one of its files cannot be. */
     if (plot_check_driver(PLOT_FORMAT_PNG, why, sizeof why) != 0) {
         cli_fail("%s", why);
         goto done;
     }
-    if (job_dir(&j, a->dir) >= 0 || probe_outputs(a->dir, &j) != 0 || setup(s, a) != 0)
+    if (job_dir(&j, a->dir) >= 0 || setup(s, a) != 0 || probe_outputs(a->dir, &j, s) != 0)
         goto done;
     openblas_set_num_threads(1); /* the parallelism is over the speeds and the runs */
     s->show_progress = !a->quiet;

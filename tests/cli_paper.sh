@@ -222,4 +222,14 @@ if cmp -s "$mdir/speed_4.5.csv" "$edir/speed_4.5.csv"; then pass; else
     fail "8 speeds: the 4.5 rad/s tip histories differ from the one-speed study's"
 fi
 
+# Every output name is checked before the study (item 13.13): a speed's CSV name taken by a
+# directory fails at once, before the frequency table, and nothing is written.
+pdir="$tmp/probe"
+mkdir -p "$pdir/speed_1.csv"
+run paper --set mesh.elements=6 --speeds 1 -o "$pdir"
+expect_rc "paper: speed_1.csv is a directory" 1
+expect_err "paper: speed_1.csv is a directory" "$pdir/speed_1.csv" "is a directory"
+expect_eq "paper: speed_1.csv is a directory: nothing printed" "$out" ""
+expect_eq "paper: speed_1.csv is a directory: nothing written" "$(ls -A "$pdir")" "speed_1.csv"
+
 finish
