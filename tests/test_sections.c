@@ -638,6 +638,9 @@ static void test_bad_tables(void **state)
     expect_table_error(csv, "", "blade.csv:2: column 1 (station) = 0.1: the first station must be 0");
     snprintf(csv, sizeof csv, "%s0,1,1,1,1\n1.0,1,1,1,1\n", h);
     expect_table_error(csv, "length = 1.1\n", "blade.csv:3: the last station 1 m must be beam.length = 1.1");
+    /* the values as written, not with binary noise (0.8 printed as 0.80000000000000004) */
+    snprintf(csv, sizeof csv, "%s0,1,1,1,1\n0.8,1,1,1,1\n", h);
+    expect_table_error(csv, "length = 1.3\n", "blade.csv:3: the last station 0.8 m must be beam.length = 1.3 m");
     snprintf(csv, sizeof csv, "%s0,1,1,1,1\n1.1,1,-2,1,1\n", h);
     expect_table_error(csv, "", "blade.csv:3: column 3 (ei_inplane) = -2: accepted > 0");
     snprintf(csv, sizeof csv, "%s0,1,1,1,0\n1.1,1,1,1,1\n", h);

@@ -832,6 +832,8 @@ static rb_status resolve_section(const rb_model *m, rb_params *p, rb_error *err)
  * The property table of beam.properties into p: its last station must be beam.length when that
  * was set (within RB_STATION_LENGTH_TOL), else it gives beam.length.
  */
+static void format_number(char *buf, size_t size, double v);
+
 static rb_status resolve_table(const rb_model *m, rb_params *p, rb_error *err)
 {
     const rb_section_file *f = m->values.section_file;
@@ -839,12 +841,16 @@ static rb_status resolve_table(const rb_model *m, rb_params *p, rb_error *err)
         return RB_OK;
     const rb_section_table *t = &f->table;
     const double last = t->station[t->n - 1];
-    if (m->set[RB_KEY_BEAM_LENGTH] && !(fabs(last - p->beam.length) <= RB_STATION_LENGTH_TOL * p->beam.length))
+    if (m->set[RB_KEY_BEAM_LENGTH] && !(fabs(last - p->beam.length) <= RB_STATION_LENGTH_TOL * p->beam.length)) {
+        char a[32], b[32];
+        format_number(a, sizeof a, last);
+        format_number(b, sizeof b, p->beam.length);
         return rb_error_set(err, RB_ERR_RANGE,
-                            "%s: beam.properties = '%s': %s:%d: the last station %.17g m must be "
-                            "beam.length = %.17g m (set at %s)",
-                            m->where[RB_KEY_BEAM_PROPERTIES], f->path, f->path, f->last_line, last,
-                            p->beam.length, m->where[RB_KEY_BEAM_LENGTH]);
+                            "%s: beam.properties = '%s': %s:%d: the last station %s m must be "
+                            "beam.length = %s m (set at %s)",
+                            m->where[RB_KEY_BEAM_PROPERTIES], f->path, f->path, f->last_line, a, b,
+                            m->where[RB_KEY_BEAM_LENGTH]);
+    }
     if (!m->set[RB_KEY_BEAM_LENGTH])
         p->beam.length = last;
     p->sections = *t;
