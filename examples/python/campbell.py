@@ -25,7 +25,7 @@ def main():
     speeds = np.linspace(0, 30, 16 if a.quick else 121)
     fig, ax = plt.subplots(figsize=(7, 5))
     for plane, style in (("inplane", "-"), ("flapwise", "--")):
-        r = rotbeam.modes(model, speeds, count=3, plane=plane)
+        r = rotbeam.modes(model, speeds, count=3, plane=plane, model_type="simplified")
         for b in range(1, 4):  # plot by branch, not by rank: crossings stay readable
             sel = r.branch == b
             w = np.where(sel, r.frequency, np.nan).max(axis=1)

@@ -9,7 +9,8 @@ from .errors import check
 
 HUBS = ("clamped", "free")
 PLANES = ("inplane", "flapwise")
-MODAL_MODELS = ("simplified", "full")
+# the names of rotbeam.h's rb_dyn_model, in its order: RB_MODEL_FULL = 0, SIMPLIFIED = 1, LINEAR = 2
+MODAL_MODELS = ("full", "simplified", "linear")
 
 
 class Modes:
@@ -39,15 +40,16 @@ class Modes:
 
 
 def modes(model, speeds=(0, 0.3, 1, 3, 4.5), count=5, hub="clamped", plane="inplane",
-          model_type="simplified", progress=None, shapes=False):
+          model_type=None, progress=None, shapes=False):
     """Natural frequencies of the beam at each hub speed, tracked into branches by the MAC
     (rb_campbell_create; the numbers of ``rotbeam modes``).
 
     model: a rotbeam.Model (its [beam], [hub], [mesh] keys are used); speeds: hub speeds
     [rad/s], each finite and >= 0, in the order swept; count: modes per speed (1..1000);
     hub: 'clamped' (prescribed speed) or 'free' (hub inertia, linearised about the spin);
-    plane: 'inplane' or 'flapwise'; model_type: 'simplified' or 'full' (axial + transverse,
-    Coriolis coupling); progress: None or a callable progress(fraction) called between speeds
+    plane: 'inplane' or 'flapwise'; model_type: None (the model's model.type, default full, as
+    ``rotbeam modes`` without --model), 'simplified', 'full' (axial + transverse, Coriolis
+    coupling) or 'linear' (no centrifugal stiffening), as --model; progress: None or a callable progress(fraction) called between speeds
     (an exception raised in it, or Ctrl-C, stops the sweep and propagates).
 
     shapes: also the mode shapes (rb_campbell_create_shapes; see Modes).
@@ -66,8 +68,11 @@ def modes(model, speeds=(0, 0.3, 1, 3, 4.5), count=5, hub="clamped", plane="inpl
     o.count = integer(count, "count", 1, 1000)
     o.hub = choice(hub, "hub", HUBS)
     o.plane = choice(plane, "plane", PLANES)
-    # the one model enum of rotbeam.h: RB_MODEL_FULL = 0, RB_MODEL_SIMPLIFIED = 1
-    o.model = (1, 0)[choice(model_type, "model_type", MODAL_MODELS)]
+    if model_type is None:  # model.type decides, as in `rotbeam modes` without --model
+        o.model = model.options["model"]
+        model_type = MODAL_MODELS[o.model]
+    else:
+        o.model = choice(model_type, "model_type", MODAL_MODELS)
     p = model._c_params()
     T = _lib.rb_params_time_scale(ctypes.byref(p))
 

@@ -126,7 +126,7 @@ def test_bad_arguments_of_the_analyses():
             rotbeam.modes(m, bad)
     for kw, exc in (({"count": 0}, ValueError), ({"count": 2.5}, TypeError),
                     ({"count": 1001}, ValueError), ({"hub": "loose"}, ValueError),
-                    ({"plane": 3}, ValueError), ({"model_type": "linear"}, ValueError),
+                    ({"plane": 3}, ValueError), ({"model_type": "fulll"}, ValueError),
                     ({"progress": 3}, TypeError)):
         with pytest.raises(exc):
             rotbeam.modes(m, [0, 1], **kw)

@@ -38,6 +38,26 @@ def test_modes_equal_cli(case, cli, data, tmp_path):
         assert_same(a.astype(float) if a.dtype == bool else a, c[col], col)
 
 
+@pytest.mark.parametrize("mtype", [None, "full", "simplified", "linear"])
+def test_modes_default_model_is_model_type(mtype, cli, tmp_path):
+    """Without model_type, modes() takes model.type, as `rotbeam modes` without --model does
+    (it used to take 'simplified' whatever the model said, while the CLI's default is full)."""
+    values = {"mesh.elements": 6, "hub.radius": 0.5, "beam.length": 0.9}
+    if mtype:
+        values["model.type"] = mtype
+    out = tmp_path / "modes.csv"
+    run_cli(cli, "modes", *sets(values), "--speeds", "0,2,4", "--count", "3", "-o", out)
+    c = read_csv(out)
+    r = rotbeam.modes(rotbeam.Model(values), [0, 2, 4], count=3)
+    assert_same(r.frequency.reshape(-1), c["frequency_rad_s"], "frequency")
+    assert r.options["model_type"] == (mtype or "full")
+    # and the explicit choice is --model's
+    run_cli(cli, "modes", *sets(values), "--speeds", "0,2,4", "--count", "3", "--model", "linear",
+            "-o", out)
+    lin = rotbeam.modes(rotbeam.Model(values), [0, 2, 4], count=3, model_type="linear")
+    assert_same(lin.frequency.reshape(-1), read_csv(out)["frequency_rad_s"], "frequency")
+
+
 def test_modes_shapes_and_types():
     r = rotbeam.modes(rotbeam.Model({"mesh.elements": 6}), [0, 1], count=3)
     assert r.frequency.shape == (2, 3) and r.frequency.dtype == np.float64
