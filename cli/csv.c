@@ -20,8 +20,10 @@
  * at most 1536 bits (n 5^s 2^s: the power of five to the side where it is positive, the common
  * power of two taken out). Only subnormal numbers (fewer bits: shorter decimals than 15 digits)
  * and scales beyond 10^54 (|x| below about 1e-38 or above 1e70) go to the slow path, printf and
- * strtod. On the n = 16 simulate CSV: 89 -> 49 ns a value (the exact decisions took the
- * slow path's place; 0 differences on 20 million random values against the printf/strtod path).
+ * strtod. On the 30 015 values of the n = 16 simulate CSV, best of 15 passes on the 2-core VM:
+ * 91-96 ns a value before (printf/strtod for the close calls, frexp/ldexpl/floor calls, digit by
+ * digit), 58 ns now; the exact decisions alone ~6 ns a value faster than printf/strtod for them;
+ * 0 differences on 20 million random values against the printf/strtod path.
  */
 #include <float.h>
 #include <math.h>
@@ -356,12 +358,12 @@ static trip decide(uint64_t m, int s, long double ax, long double half, const bi
 /* Whether long double arithmetic keeps its 64-bit significand here: not under an emulator that
    computes x87 operations in double precision (valgrind does), nor with the x87 precision control
    set to 53 bits; the fast path's margins assume it, so without it every value takes the slow,
-   exact path. Checked at every call (two volatile loads and an addition): a library may change
-   the precision control at any time. */
-static int extended_precision(void)
+   exact path. Checked at every call, at run time (x is finite: 1 + 0 x is one the compiler cannot
+   fold), since a library may change the precision control at any time. */
+static int extended_precision(double x)
 {
-    volatile long double one = 1.0L, tiny = 0x1p-63L;
-    return one + tiny != one;
+    const long double one = 1.0L + (long double)(0.0 * x);
+    return one + 0x1p-63L != one;
 }
 
 /* 0 when the shortest text of x (finite, non-zero, normal) is in buf; else the number of
@@ -373,7 +375,7 @@ static int fast(char buf[CSV_DOUBLE_SIZE], double x)
                                        100000000000ULL, 1000000000000ULL, 10000000000000ULL,
                                        100000000000000ULL, 1000000000000000ULL, 10000000000000000ULL,
                                        100000000000000000ULL};
-    if (!extended_precision())
+    if (!extended_precision(x))
         return 15;
     const long double ax = fabsl((long double)x);
     int power_of_two, x10;
