@@ -89,27 +89,34 @@ static const double *band_column(const rb_band *b, int j)
     return b->ab + (size_t)j * (size_t)(b->kd + 1) + b->kd - j;
 }
 
-/* The sums of rb_band_forms3 over columns j0 <= j < n, all with kd entries above the diagonal
-   (j0 >= kd): inlined with kd a constant for the usual bandwidths, so the inner loop unrolls.
-   acc: the diagonal parts of x^T A x, y^T A x, y^T B y, x^T C x, then their off-diagonal parts. */
+/* Column j's terms of rb_band_forms3 (rows i0 .. j - 1 above the diagonal) added to acc: the
+   diagonal parts of x^T A x, y^T A x, y^T B y, x^T C x, then their off-diagonal parts. */
+static inline __attribute__((always_inline)) void forms_column(const rb_band *A, const rb_band *B, const rb_band *C,
+                                                                const double *x, const double *y, int j, int i0,
+                                                                double acc[8])
+{
+    const double *a = band_column(A, j), *b = band_column(B, j), *c = band_column(C, j);
+    const double xj = x[j], yj = y[j];
+    acc[0] += a[j] * xj * xj;
+    acc[1] += a[j] * yj * xj;
+    acc[2] += b[j] * yj * yj;
+    acc[3] += c[j] * xj * xj;
+    for (int i = i0; i < j; i++) {
+        acc[4] += a[i] * x[i] * xj;
+        acc[5] += a[i] * (y[i] * xj + yj * x[i]);
+        acc[6] += b[i] * y[i] * yj;
+        acc[7] += c[i] * x[i] * xj;
+    }
+}
+
+/* Columns j0 <= j < n, each with kd entries above the diagonal (j0 >= kd): inlined with kd a
+   constant for the usual bandwidths, so the inner loop unrolls. */
 static inline __attribute__((always_inline)) void forms_columns(const rb_band *A, const rb_band *B, const rb_band *C,
                                                                  const double *x, const double *y, int kd, int j0,
                                                                  double acc[8])
 {
-    for (int j = j0; j < A->n; j++) {
-        const double *a = band_column(A, j), *b = band_column(B, j), *c = band_column(C, j);
-        const double xj = x[j], yj = y[j];
-        acc[0] += a[j] * xj * xj;
-        acc[1] += a[j] * yj * xj;
-        acc[2] += b[j] * yj * yj;
-        acc[3] += c[j] * xj * xj;
-        for (int i = j - kd; i < j; i++) {
-            acc[4] += a[i] * x[i] * xj;
-            acc[5] += a[i] * (y[i] * xj + yj * x[i]);
-            acc[6] += b[i] * y[i] * yj;
-            acc[7] += c[i] * x[i] * xj;
-        }
-    }
+    for (int j = j0; j < A->n; j++)
+        forms_column(A, B, C, x, y, j, j - kd, acc);
 }
 
 int rb_band_forms3(const rb_band *A, const rb_band *B, const rb_band *C, const double *x, const double *y,
@@ -119,20 +126,8 @@ int rb_band_forms3(const rb_band *A, const rb_band *B, const rb_band *C, const d
         return -1;
     const int n = A->n, kd = A->kd, head = kd < n ? kd : n;
     double acc[8] = {0};
-    for (int j = 0; j < head; j++) { /* the first columns: fewer than kd entries above */
-        const double *a = band_column(A, j), *b = band_column(B, j), *c = band_column(C, j);
-        const double xj = x[j], yj = y[j];
-        acc[0] += a[j] * xj * xj;
-        acc[1] += a[j] * yj * xj;
-        acc[2] += b[j] * yj * yj;
-        acc[3] += c[j] * xj * xj;
-        for (int i = 0; i < j; i++) {
-            acc[4] += a[i] * x[i] * xj;
-            acc[5] += a[i] * (y[i] * xj + yj * x[i]);
-            acc[6] += b[i] * y[i] * yj;
-            acc[7] += c[i] * x[i] * xj;
-        }
-    }
+    for (int j = 0; j < head; j++) /* the first columns: fewer than kd entries above */
+        forms_column(A, B, C, x, y, j, 0, acc);
     if (kd == 3)
         forms_columns(A, B, C, x, y, 3, head, acc);
     else if (kd == 1)
