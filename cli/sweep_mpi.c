@@ -23,11 +23,6 @@ static const char *const launcher_variables[] = {"OMPI_COMM_WORLD_SIZE", "PMIX_R
 /* The variables that give the rank, first match wins. */
 static const char *const rank_variables[] = {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"};
 
-int sweep_mpi_available(void)
-{
-    return SWEEP_MPI;
-}
-
 const char *sweep_mpi_launcher_variable(void)
 {
     for (size_t k = 0; k < sizeof launcher_variables / sizeof launcher_variables[0]; k++)

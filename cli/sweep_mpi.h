@@ -26,9 +26,6 @@ typedef struct sweep_comm {
     const struct mpi_module_ops *mpi; /* the MPI module's calls (mpi_module.h) when active */
 } sweep_comm;
 
-/** 1 when this build has MPI support, else 0. */
-int sweep_mpi_available(void);
-
 /** The name of the first MPI launcher variable set in the environment, or NULL. */
 const char *sweep_mpi_launcher_variable(void);
 
