@@ -179,7 +179,8 @@ typedef struct rb_key_range {
     X(SOLVER_RTOL, "solver", "rtol", DOUBLE, RB_OPEN(0, 1), "-", RB_DEFAULT_RTOL, rtol, \
       "relative tolerance of the integrator") \
     X(SOLVER_ATOL, "solver", "atol", DOUBLE, RB_GT(0), "-", RB_DEFAULT_ATOL, atol, \
-      "absolute tolerance of the integrator on the coordinates (m, rad)") \
+      "absolute tolerance of the integrator on the coordinates (m, rad); it bounds the " \
+      "accuracy: lower it with rtol") \
     X(SOLVER_MAX_STEPS, "solver", "max_steps", INT, RB_INT_IN(1, 1000000000), "-", \
       RB_DEFAULT_MAX_STEPS, max_steps, \
       "limit on the integrator steps to reach the next output time (or controller event)") \
