@@ -69,7 +69,13 @@ int main(void)
     F(rb_tune_result, verdict); F(rb_tune_result, feasible); F(rb_tune_result, start);
     F(rb_tune_result, evaluations); F(rb_tune_result, nlopt_result);
     F(rb_tune_result, nlopt_result_name);
-    printf("RB_ERROR_MESSAGE_SIZE %d\nRB_TUNE_MAX_GAINS %d\n", RB_ERROR_MESSAGE_SIZE,
-           RB_TUNE_MAX_GAINS);
+    S(rb_crossing); F(rb_crossing, speed); F(rb_crossing, omega); F(rb_crossing, mode);
+    F(rb_crossing, branch); F(rb_crossing, harmonic); F(rb_crossing, ambiguous);
+    S(rb_mode_poly); F(rb_mode_poly, coeff); F(rb_mode_poly, omega); F(rb_mode_poly, rms);
+    F(rb_mode_poly, max_error);
+    S(rb_elastodyn_shapes); F(rb_elastodyn_shapes, flap1); F(rb_elastodyn_shapes, flap2);
+    F(rb_elastodyn_shapes, edge1);
+    printf("RB_ERROR_MESSAGE_SIZE %d\nRB_TUNE_MAX_GAINS %d\nRB_POLY_TERMS %d\n", RB_ERROR_MESSAGE_SIZE,
+           RB_TUNE_MAX_GAINS, RB_POLY_TERMS);
     return 0;
 }

@@ -26,6 +26,14 @@ c_double_p = ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
 c_double_1d = ndpointer(dtype=np.float64, ndim=1, flags="C_CONTIGUOUS")
 
 
+class c_double_1d_or_null:
+    """c_double_1d, or None for a NULL pointer (an optional array argument)."""
+
+    @classmethod
+    def from_param(cls, obj):
+        return None if obj is None else c_double_1d.from_param(obj)
+
+
 class LibraryNotFound(ImportError):
     """The shared librotbeam could not be loaded; the message lists where it was looked for."""
 
@@ -203,6 +211,23 @@ class rb_tune_result(Struct):
                 ("nlopt_result_name", ctypes.c_char_p)]
 
 
+class rb_crossing(Struct):
+    _fields_ = [("speed", ctypes.c_double), ("omega", ctypes.c_double), ("mode", ctypes.c_int),
+                ("branch", ctypes.c_int), ("harmonic", ctypes.c_int), ("ambiguous", ctypes.c_int)]
+
+
+POLY_TERMS = 5  # RB_POLY_TERMS: coefficients of x^2 .. x^6
+
+
+class rb_mode_poly(Struct):
+    _fields_ = [("coeff", ctypes.c_double * POLY_TERMS), ("omega", ctypes.c_double),
+                ("rms", ctypes.c_double), ("max_error", ctypes.c_double)]
+
+
+class rb_elastodyn_shapes(Struct):
+    _fields_ = [("flap1", rb_mode_poly), ("flap2", rb_mode_poly), ("edge1", rb_mode_poly)]
+
+
 # ---- functions ------------------------------------------------------------------------------
 
 P = ctypes.POINTER
@@ -212,6 +237,8 @@ f64 = ctypes.c_double
 err_p = P(rb_error)
 progress_fn = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_double)
 sample_fn = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, P(rb_sample))
+locus_setup_fn = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_double, P(rb_params),
+                                  P(rb_analysis_options), err_p)
 
 _SIGNATURES = {
     # name: (restype, argtypes)
@@ -251,6 +278,13 @@ _SIGNATURES = {
     "rb_campbell_speed_count": (i32, [vp]),
     "rb_campbell_mode_count": (i32, [vp]),
     "rb_campbell_get": (i32, [vp, i32, i32, P(rb_mode_point)]),
+    "rb_campbell_crossings": (i32, [vp, P(i32), i32, P(vp), err_p]),
+    "rb_crossings_destroy": (None, [vp]),
+    "rb_crossings_count": (i32, [vp]),
+    "rb_crossings_get": (i32, [vp, i32, P(rb_crossing)]),
+    "rb_polyfit_shape": (i32, [i32, c_double_1d, c_double_1d, c_double_1d_or_null, c_double_1d,
+                               P(f64), err_p]),
+    "rb_elastodyn_fit": (i32, [P(rb_params), f64, P(rb_elastodyn_shapes), err_p]),
     "rb_sim_options_default": (None, [P(rb_sim_options)]),
     "rb_sim_options_check": (i32, [P(rb_sim_options), err_p]),
     "rb_sim_create": (i32, [P(rb_params), P(rb_sim_options), P(vp), err_p]),
@@ -291,6 +325,15 @@ _SIGNATURES = {
     "rb_freqresp_output_name": (ctypes.c_char_p, [i32]),
     "rb_freqresp_eval": (i32, [vp, i32, c_double_1d, c_double_1d, c_double_1d, c_double_1d, c_double_1d,
                                P(i32), err_p]),
+    "rb_locus_create": (i32, [locus_setup_fn, vp, c_double_1d, i32, i32, P(vp), err_p]),
+    "rb_locus_destroy": (None, [vp]),
+    "rb_locus_point_count": (i32, [vp]),
+    "rb_locus_mode_count": (i32, [vp]),
+    "rb_locus_get": (i32, [vp, i32, i32, P(f64), P(f64), P(f64), P(i32)]),
+    "rb_locus_crossing_count": (i32, [vp]),
+    "rb_locus_crossing": (i32, [vp, i32, P(f64), P(i32)]),
+    "rb_locus_crossing_mode": (i32, [vp, i32, P(i32), P(f64), P(f64)]),
+    "rb_locus_mac": (f64, [vp, i32, i32]),
     "rb_tune_gain_name": (ctypes.c_char_p, [i32]),
     "rb_tune_gain_from_name": (i32, [ctypes.c_char_p]),
     "rb_tune_objective_name": (ctypes.c_char_p, [i32]),

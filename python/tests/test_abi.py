@@ -24,7 +24,8 @@ def test_structures_match_the_c_layout():
     for row in c_layout():
         if row[0].startswith("RB_"):
             value = {"RB_ERROR_MESSAGE_SIZE": _lib.ERROR_MESSAGE_SIZE,
-                     "RB_TUNE_MAX_GAINS": _lib.TUNE_MAX_GAINS}[row[0]]
+                     "RB_TUNE_MAX_GAINS": _lib.TUNE_MAX_GAINS,
+                     "RB_POLY_TERMS": _lib.POLY_TERMS}[row[0]]
             assert value == int(row[1]), row[0]
         elif len(row) == 2:
             cls = getattr(_lib, row[0])
