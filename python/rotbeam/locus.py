@@ -11,13 +11,16 @@ from .errors import Error, check
 
 CANCELLED = -10  # RB_ERR_CANCELLED
 
-LocusCrossing = collections.namedtuple("LocusCrossing", "value unstable_above branch eigenvalue")
+LocusCrossing = collections.namedtuple("LocusCrossing",
+                                       "value unstable_above branch eigenvalue sample_time angle")
 LocusCrossing.__doc__ = """A change of stability on a locus: value (the last value of the key on
 the stable side, bisected to a relative 1e-7); unstable_above (True: the loop is unstable above
 value, False: below it); branch (the tracked branch, from 1, that crosses Re = 0 there, or None
 when none crosses continuously: an eigenvalue from infinity, as at the ideal MEF loop's g3
 bound); eigenvalue (complex [1/s]: the rightmost eigenvalue just past the boundary; ln(z)/T for
-a digital loop, whose crossing angle on the unit circle is eigenvalue.imag * T)."""
+a digital loop); sample_time (T of the digital loop at value, 0 for an ideal loop) and angle
+(of z on the unit circle, eigenvalue.imag * T [rad]; None for an ideal loop): what ``rotbeam
+locus`` prints."""
 
 
 class Locus:
@@ -79,7 +82,14 @@ def _points(h):
     return value, ev, mac, verdict
 
 
-def _crossings(h):
+def _sample_time(setup, value):
+    """T of the loop at value, as the CLI decides it: > 0 with a controller enabled, else 0."""
+    c = setup.model.with_values({setup.key: "%.17g" % value}).analysis["control"]
+    digital = c["sample_time"] > 0 and (c["ppf_enabled"] or c["mef_enabled"])
+    return c["sample_time"] if digital else 0.0
+
+
+def _crossings(h, setup):
     out = []
     x, above, branch = ctypes.c_double(), ctypes.c_int(), ctypes.c_int()
     re, im = ctypes.c_double(), ctypes.c_double()
@@ -87,9 +97,10 @@ def _crossings(h):
         check(_lib.rb_locus_crossing(h, i, ctypes.byref(x), ctypes.byref(above)), None)
         check(_lib.rb_locus_crossing_mode(h, i, ctypes.byref(branch), ctypes.byref(re),
                                           ctypes.byref(im)), None)
+        T = _sample_time(setup, x.value)
         out.append(LocusCrossing(x.value, bool(above.value),
                                  branch.value + 1 if branch.value >= 0 else None,
-                                 complex(re.value, im.value)))
+                                 complex(re.value, im.value), T, im.value * T if T else None))
     return out
 
 
@@ -129,7 +140,7 @@ def locus(model, key, values, modes=4):
             raise e
         check(st, err)
         value, ev, mac, verdict = _points(h)
-        crossings = _crossings(h)
+        crossings = _crossings(h, setup)
     finally:
         _lib.rb_locus_destroy(h)
     f = np.hypot(ev.real, ev.imag)  # as the CLI's hypot(re, im)

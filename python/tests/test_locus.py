@@ -94,6 +94,59 @@ def test_locus_follows_a_branch_through_a_veering():
     assert loc.crossings == []
 
 
+DIGITAL = {"model.type": "simplified", "mesh.elements": 4, "beam.damping_stiffness": 1e-4,
+           "ppf.enabled": "true", "ppf.gain": 0.8, "ppf.damping": 0.3, "ppf.frequency": 4.3,
+           "control.sample_time": 0.01, "motion.speed": 0}
+
+
+def test_digital_loop_boundaries_agree_with_stability(cli):
+    """A digital PPF loop (T = 0.01 s) destabilised by its delay, stable again, unstable again:
+    at each located boundary stability() on either side (2e-6 relative) gives the verdicts the
+    crossing says, the rightmost eigenvalue just above it is on the unit circle (|z| = 1 to 1e-5)
+    at the crossing's angle; the CLI prints the same boundaries and angles."""
+    m = rotbeam.Model(DIGITAL)
+    loc = rotbeam.locus(m, "control.delay", np.arange(0, 0.81, 0.04), modes=3)
+    assert [x.unstable_above for x in loc.crossings] == [True, False, True]
+    for x in loc.crossings:
+        assert x.sample_time == 0.01 and x.branch is not None
+        verdicts = []
+        for side in (-2e-6, 2e-6):
+            s = rotbeam.stability(m.with_values({"control.delay": x.value * (1 + side)}))
+            verdicts.append(s.verdict == "unstable")
+            k = np.argmax(s.re)
+        assert verdicts == ([False, True] if x.unstable_above else [True, False])
+        assert abs(np.exp(s.re[k] * 0.01) - 1) < 1e-5
+        assert x.angle == pytest.approx(s.im[k] * 0.01, rel=1e-3)
+        assert x.angle == x.eigenvalue.imag * 0.01
+    stdout, _, _ = run_cli(cli, "locus", *sets(DIGITAL), "--vary", "control.delay=0:0.04:0.8",
+                           "--modes", 3)
+    lines = [ln for ln in stdout.splitlines() if "stability boundary" in ln]
+    assert len(lines) == 3
+    for ln, x in zip(lines, loc.crossings):
+        assert f"boundary at {x.value:.9g} (unstable {'above' if x.unstable_above else 'below'}" in ln
+        assert f"branch {x.branch} crosses the unit circle |z| = 1 at angle {x.angle:.6g} rad" in ln
+
+
+def test_an_exception_in_the_model_setup_stops_the_locus():
+    """The model of each value is built in Python (the library's setup callback): an exception
+    raised there stops the locus and propagates as it was."""
+    class Stop(Exception):
+        pass
+
+    class Flaky(rotbeam.Model):
+        calls = 0
+
+        def with_values(self, values=None, **kw):
+            Flaky.calls += 1
+            if Flaky.calls == 3:
+                raise Stop("third value")
+            return super().with_values(values, **kw)
+    m = Flaky({**MEF, "mesh.elements": 4})
+    with pytest.raises(Stop, match="third value"):
+        rotbeam.locus(m, "mef.g3", np.arange(0, 31, 3.0))
+    assert Flaky.calls == 3  # nothing called after the failure
+
+
 def test_locus_equals_cli(cli, tmp_path):
     values = {**MEF, "mesh.elements": 6, "ppf.enabled": "true"}
     out = tmp_path / "locus.csv"

@@ -1,5 +1,7 @@
 """Python threads run simulations at the same time (the GIL is released in the library) with
 the results of sequential runs; memory does not grow over 1000 repeated calls."""
+import ctypes
+import gc
 import os
 import threading
 import time
@@ -88,3 +90,44 @@ def test_memory_does_not_grow_over_1000_calls():
           f"({6 * 1000} calls)")
     # A leak of even 1 KiB per round would add 1000 KiB.
     assert grown < 512, f"RSS grew by {grown} KiB over 1000 rounds"
+
+
+class _Mallinfo2(ctypes.Structure):
+    _fields_ = [(n, ctypes.c_size_t) for n in ("arena", "ordblks", "smblks", "hblks", "hblkhd",
+                                               "usmblks", "fsmblks", "uordblks", "fordblks",
+                                               "keepcost")]
+
+
+def heap_bytes():
+    """Bytes in use in the malloc heap (glibc's mallinfo2: uordblks + mmapped hblkhd): unlike
+    RSS it sees a leak of a few hundred bytes per call."""
+    libc = ctypes.CDLL(None)
+    libc.mallinfo2.restype = _Mallinfo2
+    m = libc.mallinfo2()
+    return m.uordblks + m.hblkhd
+
+
+def test_memory_does_not_grow_over_crossings_elastodyn_locus():
+    """The handles of crossings (rb_campbell + rb_crossings), elastodyn and locus (rb_locus, its
+    Python setup callback), also on a failing locus, are all released: the malloc heap in use
+    does not grow over 1000 rounds (a leaked rb_crossings or rb_locus adds 100 KiB or more)."""
+    m = rotbeam.Model({"model.type": "simplified", "mesh.elements": 3})
+    ctl = m.with_values({"mef.enabled": True, "mef.g1": 1, "mef.g2": 1})
+
+    def calls():
+        assert len(rotbeam.crossings(m, [1, 2], speeds=[0, 3, 6], count=2)) == 2
+        rotbeam.elastodyn(m, 1.0)
+        assert len(rotbeam.locus(ctl, "mef.g3", [0, 30], modes=2).crossings) == 1
+        with pytest.raises(rotbeam.ModelError):
+            rotbeam.locus(ctl, "beam.density", [-1, 1])
+
+    for _ in range(100):
+        calls()
+    gc.collect()
+    before = heap_bytes()
+    for _ in range(1000):
+        calls()
+    gc.collect()
+    grown = (heap_bytes() - before) / 1024
+    print(f"heap {before / 1024:.0f} KiB after 100 rounds, {grown:+.1f} KiB after 1000 more")
+    assert grown < 32, f"the heap grew by {grown:.1f} KiB over 1000 rounds"
