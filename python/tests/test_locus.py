@@ -3,6 +3,11 @@ MEF loop's g3 bound from this test's own finite-element hub coupling (the effect
 I_h + I_b - (1 + g3) c' M^-1 c must stay positive; docs/equations.md) and its mesh limit
 I_h / I_b; stability() at the same values; and the CSV and message of `rotbeam locus` (a
 consistency check)."""
+import subprocess
+import sys
+import textwrap
+import threading
+
 import numpy as np
 import pytest
 
@@ -145,6 +150,64 @@ def test_an_exception_in_the_model_setup_stops_the_locus():
     with pytest.raises(Stop, match="third value"):
         rotbeam.locus(m, "mef.g3", np.arange(0, 31, 3.0))
     assert Flaky.calls == 3  # nothing called after the failure
+
+
+def test_ctrl_c_stops_the_locus():
+    """A real SIGINT during a long locus (20000 values, some 25 s): KeyboardInterrupt at the next
+    value, not at the end, then the interpreter goes on (the next locus works)."""
+    script = textwrap.dedent("""
+        import os, signal, threading, time, numpy as np, rotbeam
+        m = rotbeam.Model({'model.type': 'simplified', 'mef.enabled': True, 'mef.g1': 90,
+                           'mef.g2': 30, 'mesh.elements': 10})
+        threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+        t0 = time.time()
+        try:
+            rotbeam.locus(m, 'mef.g3', np.linspace(0, 20, 20000))
+            print('not interrupted')
+        except KeyboardInterrupt:
+            print('interrupted', round(time.time() - t0, 1))
+        print('after', len(rotbeam.locus(m, 'mef.g3', [0, 30]).crossings))
+    """)
+    p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                       timeout=120)
+    assert p.returncode == 0, p.stderr
+    lines = p.stdout.split("\n")
+    word, secs = lines[0].split()
+    assert word == "interrupted" and float(secs) < 5, "the interrupt took effect late"
+    assert lines[1] == "after 1"
+    assert "Exception ignored" not in p.stderr
+
+
+def test_two_loci_run_at_once_in_threads():
+    """Two threads are inside rb_locus_create at the same time (each waits in its per-value model
+    setup until the other is in its own: the GIL is released between the callbacks) and get the
+    sequential results."""
+    entered = [threading.Event(), threading.Event()]
+    met = [False, False]
+
+    class Meeting(rotbeam.Model):
+        def with_values(self, values=None, **kw):
+            k = self.k
+            if not entered[k].is_set():
+                entered[k].set()
+                met[k] = entered[1 - k].wait(timeout=60)
+            return super().with_values(values, **kw)
+    cases = [({**MEF, "mesh.elements": 6}, "mef.g3", np.arange(0, 31, 3.0)),
+             (DIGITAL, "control.delay", np.arange(0, 0.41, 0.04))]
+    sequential = [rotbeam.locus(rotbeam.Model(v), key, x, modes=3) for v, key, x in cases]
+    out = [None, None]
+
+    def run(k):
+        m = Meeting(cases[k][0])
+        m.k = k
+        out[k] = rotbeam.locus(m, cases[k][1], cases[k][2], modes=3)
+    ts = [threading.Thread(target=run, args=(k,)) for k in range(2)]
+    [t.start() for t in ts]
+    [t.join() for t in ts]
+    assert met == [True, True]
+    for k in range(2):
+        assert_same(out[k].eigenvalues, sequential[k].eigenvalues, f"thread {k}")
+        assert out[k].crossings == sequential[k].crossings
 
 
 def test_locus_equals_cli(cli, tmp_path):
