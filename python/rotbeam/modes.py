@@ -30,6 +30,8 @@ class Modes:
     deflection], NaN for a clamped hub; scale (speeds, modes): 'tip' (v(L) = 1) or 'max'
     (a tip at rest: largest nodal deflection = 1); for the full model axial_in_phase and
     axial_quadrature (speeds, modes, nodes), the axial displacement per m of tip deflection.
+
+    With harmonics=[n, ...] also crossings: the Crossings of this sweep (see crossings()).
     """
 
     def __init__(self, **kw):
