@@ -64,34 +64,6 @@ def rss_kib():
         return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") // 1024
 
 
-def test_memory_does_not_grow_over_1000_calls():
-    sim = rotbeam.Model({"output.duration": 0.02, "mesh.elements": 3,
-                         "initial.tip_deflection": 0.01})
-    ctl = rotbeam.Model({"model.type": "simplified", "mesh.elements": 3, "mef.enabled": True,
-                         "mef.g1": 1, "mef.g2": 1, "mef.g3": 30})
-
-    def calls():
-        rotbeam.simulate(sim)
-        rotbeam.modes(sim, [0, 1], count=2)
-        rotbeam.stability(ctl)
-        rotbeam.linearize(ctl)
-        with pytest.raises(rotbeam.ModelError):
-            rotbeam.Model({"beam.density": -1})
-        with pytest.raises(rotbeam.SolverError):
-            rotbeam.simulate(sim.with_values({"solver.max_steps": 2}))
-
-    for _ in range(100):  # warm-up: allocator pools, lazily loaded code
-        calls()
-    before = rss_kib()
-    for _ in range(1000):
-        calls()
-    grown = rss_kib() - before
-    print(f"RSS {before} KiB after 100 rounds, +{grown} KiB after 1000 more "
-          f"({6 * 1000} calls)")
-    # A leak of even 1 KiB per round would add 1000 KiB.
-    assert grown < 512, f"RSS grew by {grown} KiB over 1000 rounds"
-
-
 class _Mallinfo2(ctypes.Structure):
     _fields_ = [(n, ctypes.c_size_t) for n in ("arena", "ordblks", "smblks", "hblks", "hblkhd",
                                                "usmblks", "fsmblks", "uordblks", "fordblks",
@@ -107,10 +79,50 @@ def heap_bytes():
     return m.uordblks + m.hblkhd
 
 
+def test_memory_does_not_grow_over_1000_calls():
+    """simulate (also stopped by the step limit), modes, stability, linearize, freqresp, reduce,
+    tune and a rejected model release everything: the malloc heap in use grows by less than
+    16 KiB over 1000 rounds (measured: +1.3 KiB under pytest, +2.6 to +5.2 KiB standalone;
+    glibc's smallest block is 32 bytes, so one block leaked per round adds >= 31 KiB: the
+    run's q0 left unfreed adds +162 KiB, which RSS, +88 KiB, did not see; the 2 tune speeds
+    +32 KiB; a kept rb_sim +31 MiB), and RSS by less than 512 KiB."""
+    sim = rotbeam.Model({"output.duration": 0.02, "mesh.elements": 3,
+                         "initial.tip_deflection": 0.01})
+    ctl = rotbeam.Model({"model.type": "simplified", "mesh.elements": 3, "mef.enabled": True,
+                         "mef.g1": 1, "mef.g2": 1, "mef.g3": 30})
+
+    def calls():
+        rotbeam.simulate(sim)
+        rotbeam.modes(sim, [0, 1], count=2)
+        rotbeam.stability(ctl)
+        rotbeam.linearize(ctl)
+        rotbeam.freqresp(ctl, [0.5, 1, 2], loop="closed")
+        rotbeam.reduce(ctl, 2)
+        rotbeam.tune(ctl, ["mef.g3"], [0, 1], starts=1, max_evals=5, modes=2)
+        with pytest.raises(rotbeam.ModelError):
+            rotbeam.Model({"beam.density": -1})
+        with pytest.raises(rotbeam.SolverError):
+            rotbeam.simulate(sim.with_values({"solver.max_steps": 2}))
+
+    for _ in range(100):  # warm-up: allocator pools, lazily loaded code
+        calls()
+    gc.collect()
+    before, heap_before = rss_kib(), heap_bytes()
+    for _ in range(1000):
+        calls()
+    gc.collect()
+    grown, heap_grown = rss_kib() - before, (heap_bytes() - heap_before) / 1024
+    print(f"RSS {before} KiB after 100 rounds, +{grown} KiB after 1000 more "
+          f"({9 * 1000} calls); heap {heap_grown:+.1f} KiB")
+    assert heap_grown < 16, f"the heap grew by {heap_grown:.1f} KiB over 1000 rounds"
+    assert grown < 512, f"RSS grew by {grown} KiB over 1000 rounds"
+
+
 def test_memory_does_not_grow_over_crossings_elastodyn_locus():
     """The handles of crossings (rb_campbell + rb_crossings), elastodyn and locus (rb_locus, its
     Python setup callback), also on a failing locus, are all released: the malloc heap in use
-    does not grow over 1000 rounds (a leaked rb_crossings or rb_locus adds 100 KiB or more)."""
+    does not grow over 1000 rounds (a leaked rb_crossings or rb_locus adds 100 KiB or more; the
+    bound, 16 KiB against a measured +0.2 KiB, is below one 32-byte block per round)."""
     m = rotbeam.Model({"model.type": "simplified", "mesh.elements": 3})
     ctl = m.with_values({"mef.enabled": True, "mef.g1": 1, "mef.g2": 1})
 
@@ -130,4 +142,4 @@ def test_memory_does_not_grow_over_crossings_elastodyn_locus():
     gc.collect()
     grown = (heap_bytes() - before) / 1024
     print(f"heap {before / 1024:.0f} KiB after 100 rounds, {grown:+.1f} KiB after 1000 more")
-    assert grown < 32, f"the heap grew by {grown:.1f} KiB over 1000 rounds"
+    assert grown < 16, f"the heap grew by {grown:.1f} KiB over 1000 rounds"
