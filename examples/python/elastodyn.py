@@ -20,13 +20,16 @@ import rotbeam  # noqa: E402
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("-o", "--output", default="shapes.dat", help="the section (and OUTPUT.png)")
+    ap.add_argument("-o", "--output", default="shapes.dat",
+                    help="the section (and STEM.png); a name ending in .png: the figure (and STEM.dat)")
     ap.add_argument("--speed", type=float, default=4.5, help="hub speed [rad/s]")
     ap.add_argument("--quick", action="store_true", help="a coarser mesh (for the tests)")
     a = ap.parse_args()
+    stem = os.path.splitext(a.output)[0]
+    section, png = (stem + ".dat", a.output) if a.output.endswith(".png") else (a.output, stem + ".png")
     model = rotbeam.Model({"mesh.elements": 8 if a.quick else 40})
     e = rotbeam.elastodyn(model, a.speed)
-    with open(a.output, "w") as f:
+    with open(section, "w") as f:
         f.write(e.section())
     kw = dict(hub="clamped", model_type="simplified", shapes=True)
     flap = rotbeam.modes(model, [a.speed], count=2, plane="flapwise", **kw)
@@ -48,9 +51,8 @@ def main():
     ax.legend(fontsize=8)
     ax.set_title(f"ElastoDyn polynomials (lines) and FE nodes (dots) at {a.speed:g} rad/s")
     fig.tight_layout()
-    png = os.path.splitext(a.output)[0] + ".png"
     fig.savefig(png, dpi=100)
-    print(f"wrote {a.output} and {png}")
+    print(f"wrote {section} and {png}")
 
 
 if __name__ == "__main__":
