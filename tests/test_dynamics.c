@@ -179,15 +179,37 @@ static void check_partials(const rb_dyn *d, const char *what)
     rb_dyn_work_destroy(ws);
 }
 
+/* The beam of test_jacobian_against_differences, uniform or (table != 0) as a property table
+   with a rotary inertia column and a tip body: the spin softening K_v1 then differs from M_v,
+   which the MEF partials once mixed up (they took element 0's m_v for its k_v1). */
+static void jacobian_beam(rb_params *p, int table)
+{
+    rb_params_default(p);
+    p->elements = 4;
+    p->beam.youngs_modulus = 2e4; /* comparable magnitudes keep the difference quotients clean */
+    p->beam.area = 1e-2;
+    p->mesh_node = 0.3 * p->beam.length; /* piezo patch end */
+    if (!table) return;
+    const double L = p->beam.length, m = p->beam.density * p->beam.area;
+    const double EI = p->beam.youngs_modulus * p->beam.second_moment, EA = p->beam.youngs_modulus * p->beam.area;
+    p->sections.n = 3;
+    for (int i = 0; i < 3; i++) {
+        p->sections.station[i] = (i == 1 ? 0.45 : 0.5 * i) * L;
+        p->sections.mass[i] = m * (1.0 - 0.3 * i);
+        p->sections.ei_inplane[i] = p->sections.ei_flapwise[i] = EI * (1.0 - 0.35 * i);
+        p->sections.ea[i] = EA * (1.0 - 0.2 * i);
+        p->sections.rotary_inertia[i] = 0.5 * m * L * L * (1.0 - 0.4 * i);
+    }
+    p->tip.mass = 0.3 * m * L;
+    p->tip.inertia = 0.05 * m * L * L * L;
+}
+
 static void test_jacobian_against_differences(void **state)
 {
     (void)state;
+    for (int table = 0; table < 2; table++) {
     rb_params p;
-    rb_params_default(&p);
-    p.elements = 4;
-    p.beam.youngs_modulus = 2e4; /* comparable magnitudes keep the difference quotients clean */
-    p.beam.area = 1e-2;
-    p.mesh_node = 0.3 * p.beam.length; /* piezo patch end */
+    jacobian_beam(&p, table);
     rb_fe *fe = NULL;
     assert_int_equal(rb_fe_create(&p, &fe, NULL), RB_OK);
     for (int control = 0; control < 2; control++)
@@ -216,11 +238,12 @@ static void test_jacobian_against_differences(void **state)
                 rb_error err;
                 if (rb_dyn_create(fe, &o, &d, &err) != RB_OK) fail_msg("%s", err.message);
                 char what[96];
-                snprintf(what, sizeof what, "model %d profile %d control %d", model, prof, control);
+                snprintf(what, sizeof what, "model %d profile %d control %d table %d", model, prof, control, table);
                 check_partials(d, what);
                 rb_dyn_destroy(d);
             }
     rb_fe_destroy(fe);
+    }
 }
 
 /* R(t, q, w, a; u) is a pure function: the model is not written, the workspace carries nothing

@@ -61,16 +61,14 @@ void rb_dyn_mef_partials(const rb_dyn *d, double t, const double *q, const doubl
     double dbeta = 0.0, dgamma = -fe->Ib;
     for (int i = 0; i < 2; i++) {
         dgamma += wgt[i] * d->cv0[i];
-        for (int j = 2; j < 4; j++) {
-            const double m = d->m0[4 * i + j], kg = d->kg0[4 * i + j];
-            dbeta += wgt[i] * 2.0 * b * (kg - m) * v[j - 2];
-        }
+        for (int j = 2; j < 4; j++) /* spin softening: k_v1, without the rotary inertia of m_v */
+            dbeta += wgt[i] * 2.0 * b * (d->kg0[4 * i + j] - d->m10[4 * i + j]) * v[j - 2];
     }
     for (int j = 2; j < 4; j++) {
         double dq = 0.0, dw = 0.0, da = 0.0;
         for (int i = 0; i < 2; i++) {
             const double m = d->m0[4 * i + j], k = d->k0[4 * i + j], kg = d->kg0[4 * i + j];
-            dq += wgt[i] * (k + b * b * (kg - m));
+            dq += wgt[i] * (k + b * b * (kg - d->m10[4 * i + j]));
             dw += wgt[i] * (ra * m + rk * k);
             da += wgt[i] * m;
         }
