@@ -12,7 +12,8 @@
  *  - a run that cannot go on stops with RB_ERR_SOLVER, the time reached, and its rows;
  *  - a tapered table with rotary inertia and a tip body: energy, angular momentum (and its
  *    value (I_h + I_b) W, I_b in closed form) with the hub free; the pluck frequency of
- *    every model against the modal solver with the same tip body.
+ *    every model against the modal solver with the same tip body;
+ *  - the steady stretch u(L) of the full model with a tip mass against the bar's closed form.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -734,6 +735,41 @@ static void test_tip_body_pluck_frequency(void **state)
     }
 }
 
+/* The steady stretch of the full model at a constant speed W with a tip mass m on a hub of
+   radius R, against the bar's closed form: EA u'' + rho A W^2 (R + x + u) = 0, u(0) = 0,
+   EA u'(L) = m W^2 (R + L + u(L)); with k^2 = rho A W^2 / EA, u = A sin kx + R cos kx - (R + x).
+   Linear elements are nodally exact for the load; the FE error of the small k^2 u term is
+   2.6e-8 (measured), the bound 1e-7. The tip mass's load m W^2 (R + L) makes 72% of the
+   stretch: a load m W^2 L (the hub radius left out) gives 23% less. */
+static void test_steady_stretch_with_tip_mass(void **state)
+{
+    (void)state;
+    rb_params p;
+    rb_params_default(&p);
+    p.elements = 10;
+    p.hub.radius = 0.5;
+    p.tip.mass = 0.3;
+    rb_sim_options o;
+    rb_sim_options_default(&o);
+    o.model = RB_MODEL_FULL;
+    o.profile = RB_MOTION_CONSTANT;
+    o.speed = 50.0;
+    o.duration = 0.02;
+    o.step = 0.01;
+    trace tr = {0};
+    run_ok(&p, &o, &tr);
+    const double R = p.hub.radius, L = p.beam.length, W = o.speed, m = p.tip.mass;
+    const double EA = p.beam.youngs_modulus * p.beam.area, rhoA = p.beam.density * p.beam.area;
+    const double k = W * sqrt(rhoA / EA), s = sin(k * L), c = cos(k * L);
+    const double A = (EA * (1.0 + R * k * s) + m * W * W * R * c) / (EA * k * c - m * W * W * s);
+    const double utip = A * s + R * c - (R + L);
+    assert_true(tr.n == 3 && utip > 0.0);
+    for (int i = 0; i < tr.n; i++)
+        if (!(fabs(tr.s[i].tip_axial - utip) < 1e-7 * utip))
+            fail_msg("t = %g s: u(L) = %.12g m, closed form %.12g m", tr.s[i].t, tr.s[i].tip_axial, utip);
+    free(tr.s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -749,6 +785,7 @@ int main(void)
         cmocka_unit_test(test_torque_table_and_failure),
         cmocka_unit_test(test_tip_body_conservation),
         cmocka_unit_test(test_tip_body_pluck_frequency),
+        cmocka_unit_test(test_steady_stretch_with_tip_mass),
     };
     return cmocka_run_group_tests_name("dynamics", tests, NULL, NULL);
 }
