@@ -170,3 +170,26 @@ def test_analysis_takes_no_run_setting():
     assert free.analysis["hub"] == 1
     assert math.isfinite(rotbeam.stability(free).effective_inertia)
     assert math.isnan(rotbeam.stability(rotbeam.Model({"mesh.elements": 6})).effective_inertia)
+
+
+def test_delay_of_whole_periods_written_in_decimal():
+    """control.delay = 0.3 s, 0.7 s with sample_time = 0.1 s: in binary 0.3 / 0.1 is
+    2.9999999999999996, so floor() gives 2 periods and a rest of T - 3e-17 s; the rule of
+    RB_DELAY_ROUND_TOL makes it 3 whole periods. Reference: the sampled-data loop is continuous
+    in the delay from above, so the eigenvalues equal those of a delay 1e-5 T longer (not
+    rounded, 3 periods plus 1e-5 T; measured: 3e-4 relative) within 5e-3 of the larger of
+    |lambda| and 1 s^-1. Left as 2 periods + (T - 3e-17 s) the analysis gives other
+    eigenvalues (measured 34%) and one fewer (the MEF's root-torque measurement contains
+    I_b alpha'', so a command applied just before a sample differs from one applied at it)."""
+    def eig(delay):
+        return rotbeam.stability(rotbeam.Model({**PAPER, "mef.g3": 10, "control.sample_time": 0.1,
+                                                "control.delay": delay})).eigenvalues
+
+    for delay in (0.3, 0.7):
+        assert delay / 0.1 != round(delay / 0.1)  # the binary quotient is not whole
+        a, b = eig(delay), eig(delay + 1e-6)
+        assert a.size == b.size, f"delay {delay}: {a.size} eigenvalues, {b.size} at +1e-5 T"
+        for x, y in ((a, b), (b, a)):
+            gap = np.array([np.min(np.abs(y - z)) / max(abs(z), 1.0) for z in x])
+            assert gap.max() < 5e-3, f"delay {delay}: eigenvalue {x[gap.argmax()]} is " \
+                                     f"{gap.max():.2e} from the delay 1e-5 T longer"
