@@ -9,6 +9,8 @@
  *  - Kane et al. spin-up: the unstiffened linear model diverges, the simplified and full models
  *    stay bounded and agree, results converge under mesh and tolerance refinement;
  *  - rigid limit: a very stiff beam under constant torque follows alpha'' = tau / (I_h + I_b);
+ *  - a torque table interpolated (off its midpoints too); the spin-up's hub angle against the
+ *    integral of its speed profile;
  *  - a run that cannot go on stops with RB_ERR_SOLVER, the time reached, and its rows;
  *  - a tapered table with rotary inertia and a tip body: energy, angular momentum (and its
  *    value (I_h + I_b) W, I_b in closed form) with the hub free; the pluck frequency of
@@ -582,16 +584,19 @@ static void test_torque_table_and_failure(void **state)
     o.model = RB_MODEL_SIMPLIFIED;
     o.speed = 0.0;
     o.duration = 3.0;
-    o.step = 0.5;
+    o.step = 0.25;
     const double tt[3] = {0.0, 1.0, 2.0}, tv[3] = {0.0, 4.0, 4.0};
     o.torque_t = tt;
     o.torque_v = tv;
     o.torque_n = 3;
     trace tr = {0};
     run_ok(&p, &o, &tr);
-    assert_int_equal(tr.n, 7);
-    assert_true(fabs(tr.s[1].hub_torque - 2.0) < 1e-14); /* interpolated at t = 0.5 */
-    assert_true(fabs(tr.s[6].hub_torque - 4.0) < 1e-14); /* held after the table */
+    assert_int_equal(tr.n, 13);
+    assert_true(fabs(tr.s[2].hub_torque - 2.0) < 1e-14); /* interpolated at t = 0.5 */
+    /* off the midpoint too (an interpolation from the wrong end agrees at t = 0.5 only) */
+    assert_true(fabs(tr.s[1].hub_torque - 1.0) < 1e-14);
+    assert_true(fabs(tr.s[3].hub_torque - 3.0) < 1e-14);
+    assert_true(fabs(tr.s[12].hub_torque - 4.0) < 1e-14); /* held after the table */
     free(tr.s);
     /* a decreasing time is rejected */
     const double bad[3] = {0.0, 2.0, 1.0};
@@ -609,6 +614,48 @@ static void test_torque_table_and_failure(void **state)
     assert_int_equal(run(&p, &o, &tr, &err), RB_ERR_SOLVER);
     assert_non_null(strstr(err.message, "t = "));
     assert_true(tr.n >= 1);
+    free(tr.s);
+}
+
+/* The prescribed spin-up's hub angle against the integral of its speed profile (Kane et al.:
+   alpha' = (W/T) [t - (T/2 pi) sin(2 pi t/T)], W after T), by Simpson's rule on 2000 intervals
+   (error < 1e-12 rad) before T and alpha = W (t - T/2) after (the sine integrates to 0). */
+static double spinup_angle(double W, double T, double t)
+{
+    if (t >= T) return W * (t - 0.5 * T);
+    const int n = 2000;
+    const double h = t / n;
+    double sum = 0.0;
+    for (int i = 0; i <= n; i++) {
+        const double s = i * h, f = W / T * (s - T / (2 * M_PI) * sin(2 * M_PI * s / T));
+        sum += (i == 0 || i == n ? 1.0 : i % 2 ? 4.0 : 2.0) * f;
+    }
+    return sum * h / 3.0;
+}
+
+static void test_spinup_hub_angle(void **state)
+{
+    (void)state;
+    rb_params p;
+    rb_params_default(&p);
+    p.elements = 4;
+    rb_sim_options o;
+    rb_sim_options_default(&o);
+    o.model = RB_MODEL_SIMPLIFIED;
+    o.profile = RB_MOTION_SPINUP;
+    o.speed = 2.0;
+    o.spinup_time = 1.0;
+    o.duration = 2.0;
+    o.step = 0.125;
+    trace tr = {0};
+    run_ok(&p, &o, &tr);
+    assert_int_equal(tr.n, 17);
+    for (int i = 0; i < tr.n; i++) {
+        const double ref = spinup_angle(o.speed, o.spinup_time, tr.s[i].t);
+        if (!(fabs(tr.s[i].hub_angle - ref) < 1e-11))
+            fail_msg("t = %g s: hub angle %.15g rad, the integral of the speed %.15g rad", tr.s[i].t,
+                     tr.s[i].hub_angle, ref);
+    }
     free(tr.s);
 }
 
@@ -783,6 +830,7 @@ int main(void)
         cmocka_unit_test(test_kane_convergence),
         cmocka_unit_test(test_rigid_limit),
         cmocka_unit_test(test_torque_table_and_failure),
+        cmocka_unit_test(test_spinup_hub_angle),
         cmocka_unit_test(test_tip_body_conservation),
         cmocka_unit_test(test_tip_body_pluck_frequency),
         cmocka_unit_test(test_steady_stretch_with_tip_mass),
