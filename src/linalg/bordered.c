@@ -1,6 +1,8 @@
 /* Bordered band matrices: band LU plus a Schur complement for the dense border. */
 #include "linalg/bordered.h"
 
+#include "linalg/band_lu.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -52,11 +54,12 @@ void rb_bordered_zero(rb_bordered *m)
 void rb_bordered_matvec(const rb_bordered *m, const double *x, double *y)
 {
     const int nb = m->nb, kd = m->kd;
-    for (int i = 0; i < nb; i++) {
-        const int j0 = i - kd > 0 ? i - kd : 0, j1 = i + kd < nb - 1 ? i + kd : nb - 1;
-        double s = 0.0;
-        for (int j = j0; j <= j1; j++) s += m->ab[(size_t)(2 * kd + i - j) + (size_t)j * m->ldab] * x[j];
-        y[i] = s;
+    /* by columns: column j's band is contiguous in the storage (a[i] = B(i, j)) */
+    for (int i = 0; i < nb; i++) y[i] = 0.0;
+    for (int j = 0; j < nb; j++) {
+        const int i0 = j - kd > 0 ? j - kd : 0, i1 = j + kd < nb - 1 ? j + kd : nb - 1;
+        const double *a = m->ab + (size_t)j * m->ldab + 2 * kd - j, xj = x[j];
+        for (int i = i0; i <= i1; i++) y[i] += a[i] * xj;
     }
     if (m->border) {
         double s = m->corner * x[nb];
@@ -72,9 +75,8 @@ int rb_bordered_factor(rb_bordered *m)
 {
     const int nb = m->nb, kd = m->kd;
     m->factored = 0;
-    lapack_int info = 0, n = nb, k = kd, ld = m->ldab;
-    LAPACK_dgbtrf(&n, &n, &k, &k, m->ab, &ld, m->ipiv, &info); /* no LAPACKE NaN scan: the caller checks */
-    if (info != 0) return (int)(info > 0 ? info : -info);
+    const int info = rb_gb_lu_factor(nb, kd, m->ab, m->ldab, m->ipiv); /* no NaN scan: the caller checks */
+    if (info != 0) return info > 0 ? info : -info;
     if (m->border) {
         memcpy(m->z, m->col, (size_t)nb * sizeof *m->z);
         rb_gb_lu_solve(nb, kd, m->ab, m->ldab, m->ipiv, m->z);
@@ -87,11 +89,11 @@ int rb_bordered_factor(rb_bordered *m)
     return 0;
 }
 
-/* x := (LU)^-1 x with the factors of dgbtrf (kl = ku = kd): L's multipliers of column j below
-   its diagonal at rows kv + 1 .. kv + kd (kv = 2 kd) with the row interchanges ipiv, U upper
-   band with kv super-diagonals. The same operations as dgbtrs('N') for one right-hand side,
-   written out: dgbtrs calls BLAS dger once per column, and at kd ~ 5 (the beam) that call
-   overhead was most of the solve (bench_sim, n = 16). */
+/* x := (LU)^-1 x with the factors of rb_gb_lu_factor (band_lu.c, as dgbtrf; kl = ku = kd): L's
+   multipliers of column j below its diagonal at rows kv + 1 .. kv + kd (kv = 2 kd) with the row
+   interchanges ipiv, U upper band with kv super-diagonals. The same operations as dgbtrs('N')
+   for one right-hand side, written out: dgbtrs calls BLAS dger once per column, and at kd ~ 5
+   (the beam) that call overhead was most of the solve (bench_sim, n = 16). */
 void rb_gb_lu_solve(int n, int kd, const double *ab, int ldab, const lapack_int *ipiv, double *x)
 {
     const int kv = 2 * kd;
@@ -107,7 +109,7 @@ void rb_gb_lu_solve(int n, int kd, const double *ab, int ldab, const lapack_int 
     }
     for (int j = n - 1; j >= 0; j--) {
         const double *col = ab + (size_t)j * ldab + kv - j; /* col[i] = U(i, j) */
-        const double xj = x[j] / col[j];
+        const double xj = x[j] * (1.0 / col[j]); /* the division off the chain x[j] -> x[j - 1] */
         x[j] = xj;
         const int i0 = j - kv > 0 ? j - kv : 0;
         for (int i = i0; i < j; i++) x[i] -= col[i] * xj;

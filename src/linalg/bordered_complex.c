@@ -1,5 +1,7 @@
-/* Complex bordered band matrices: zgbtrf, the band substitution and a Schur complement for the border. */
+/* Complex bordered band matrices: band LU (band_lu.c, as zgbtrf), the band substitution and a Schur complement for the border. */
 #include "linalg/bordered_complex.h"
+
+#include "linalg/band_lu.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -64,9 +66,8 @@ int rb_zbordered_factor(rb_zbordered *m)
 {
     const int nb = m->nb, kd = m->kd;
     m->factored = 0;
-    lapack_int info = 0, n = nb, k = kd, ld = m->ldab;
-    LAPACK_zgbtrf(&n, &n, &k, &k, m->ab, &ld, m->ipiv, &info); /* no LAPACKE NaN scan: the callers check */
-    if (info != 0) return (int)(info > 0 ? info : -info);
+    const int info = rb_zgb_lu_factor(nb, kd, m->ab, m->ldab, m->ipiv); /* no NaN scan: the callers check */
+    if (info != 0) return info > 0 ? info : -info;
     if (m->border) {
         memcpy(m->z, m->col, (size_t)nb * sizeof *m->z);
         rb_zgb_lu_solve(nb, kd, m->ab, m->ldab, m->ipiv, m->z);
