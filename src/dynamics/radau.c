@@ -12,9 +12,9 @@
  * (J0 + gamma/h M0) and one complex system (J0 + sigma/h M0). Each has the form of IDA's Newton
  * matrix [c I, -I; A, B + c M], reduced to the N x N bordered band system
  *     (A + c B + c^2 M) x_q = b_w + (B + c M) b_q,   x_w = c x_q - b_q,
- * factored by a real (dgbtrf) and a complex (zgbtrf) band LU with a Schur complement for the hub
- * border (linalg/bordered*.c). The configuration-dependent hub inertia stays inside M: the
- * implicit form is integrated directly (M0 nonsingular), no explicit M^-1.
+ * factored by a real and a complex band LU (linalg/band_lu.c, as dgbtrf/zgbtrf) with a Schur
+ * complement for the hub border (linalg/bordered*.c). The configuration-dependent hub inertia
+ * stays inside M: the implicit form is integrated directly (M0 nonsingular), no explicit M^-1.
  * Reduced Newton: F_q = q' - w is linear and its collocation conditions hold exactly when
  * Zq = h (A (x) I)(w_n 1 + Zw) (sync_q), so G_q = 0 at every iterate, b_q = 0 in the transformed
  * systems: S_c x_q = b_w, x_w = c x_q, dZw = (T (x) I) x_w, dZq = h (A (x) I) dZw.
@@ -221,9 +221,10 @@ static void dense(const rb_radau *r, double t, double *y, double *yp)
     basis(r->tb.c, s, l, dl);
     const int n2 = r->n2;
     const double *Z = r->Zc;
+    for (int k = 0; k < 3; k++) dl[k] /= r->hold;
     for (int i = 0; i < n2; i++) {
         y[i] = r->yold[i] + l[0] * Z[i] + l[1] * Z[n2 + i] + l[2] * Z[2 * n2 + i];
-        if (yp) yp[i] = (dl[0] * Z[i] + dl[1] * Z[n2 + i] + dl[2] * Z[2 * n2 + i]) / r->hold;
+        if (yp) yp[i] = dl[0] * Z[i] + dl[1] * Z[n2 + i] + dl[2] * Z[2 * n2 + i];
     }
 }
 
@@ -273,8 +274,8 @@ static int stage_residuals(rb_radau *r)
     for (int i = 0; i < 3; i++) {
         const double *W = r->tb.W[i];
         for (int k = 0; k < n2; k++) r->v1[k] = r->y[k] + Z[(size_t)i * n2 + k];
-        for (int k = 0; k < N; k++)
-            r->v2[k] = (W[0] * Z[N + k] + W[1] * Z[n2 + N + k] + W[2] * Z[2 * (size_t)n2 + N + k]) / r->h;
+        const double w0 = W[0] / r->h, w1 = W[1] / r->h, w2 = W[2] / r->h; /* no division per entry */
+        for (int k = 0; k < N; k++) r->v2[k] = w0 * Z[N + k] + w1 * Z[n2 + N + k] + w2 * Z[2 * (size_t)n2 + N + k];
         double *g = r->G + (size_t)i * N;
         r->fevals++;
         rb_dyn_residual(r->d, r->t + r->tb.c[i] * r->h, r->v1, r->v1 + N, r->v2, &r->held, g, NULL, r->ws);
@@ -384,8 +385,8 @@ static double error_estimate(rb_radau *r, int refine)
     const int N = r->N, n2 = r->n2;
     const double *e = r->tb.e;
     double *v = r->v1, *rhs = r->v2, *err = r->v3;
-    for (int i = 0; i < n2; i++)
-        v[i] = r->yp[i] + (e[0] * r->Z[i] + e[1] * r->Z[n2 + i] + e[2] * r->Z[2 * (size_t)n2 + i]) / r->h;
+    const double e0 = e[0] / r->h, e1 = e[1] / r->h, e2 = e[2] / r->h;
+    for (int i = 0; i < n2; i++) v[i] = r->yp[i] + e0 * r->Z[i] + e1 * r->Z[n2 + i] + e2 * r->Z[2 * (size_t)n2 + i];
     /* rhs = M0 v = [v_q; M v_w] */
     memcpy(rhs, v, (size_t)N * sizeof *rhs);
     rb_dyn_to_band(d, v + N, r->bq);
@@ -418,7 +419,7 @@ static void after_newton_failure(rb_radau *r)
 static void accept(rb_radau *r, double err, int nit, int lands, double tstop)
 {
     const int n2 = r->n2;
-    const double *W3 = r->tb.W[2];
+    const double *W3 = r->tb.W[2], w30 = W3[0] / r->h, w31 = W3[1] / r->h, w32 = W3[2] / r->h;
     r->steps++;
     r->told = r->t;
     r->hold = r->h;
@@ -428,7 +429,7 @@ static void accept(rb_radau *r, double err, int nit, int lands, double tstop)
     r->have_jump = 0;
     for (int i = 0; i < n2; i++) {
         r->y[i] = r->ynew[i];
-        r->yp[i] = (W3[0] * r->Z[i] + W3[1] * r->Z[n2 + i] + W3[2] * r->Z[2 * (size_t)n2 + i]) / r->h;
+        r->yp[i] = w30 * r->Z[i] + w31 * r->Z[n2 + i] + w32 * r->Z[2 * (size_t)n2 + i];
     }
     r->t = lands ? tstop : r->t + r->h;
     /* step size: classical, then the predictive controller */

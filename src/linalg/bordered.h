@@ -42,7 +42,7 @@ void rb_bordered_combine(rb_bordered *m, double c, const rb_bordered *A, const r
 void rb_bordered_matvec(const rb_bordered *m, const double *x, double *y);
 /** Factorizes in place; returns 0 or a LAPACK-style positive index of a zero pivot. */
 int rb_bordered_factor(rb_bordered *m);
-/** x := A^-1 x for the band LU of dgbtrf (kl = ku = kd, ldab >= 3 kd + 1), one right-hand side. */
+/** x := A^-1 x for the band LU of rb_gb_lu_factor or dgbtrf (kl = ku = kd, ldab >= 3 kd + 1), one right-hand side. */
 void rb_gb_lu_solve(int n, int kd, const double *ab, int ldab, const lapack_int *ipiv, double *x);
 /** Solves m x = b in place (x holds b on entry); requires a successful factor. */
 int rb_bordered_solve(const rb_bordered *m, double *x);

@@ -4,10 +4,10 @@
  * dense last row and column (the hub DOF). Built as c0 S0 + c1 S1 + c2 S2 from three real
  * bordered matrices of the same shape: the Newton matrix A + c B + c^2 M of the complex pair of
  * Radau IIA stages (dynamics/radau.c) and the pencil K - w^2 M + j w C of the frequency response
- * (control/freqresp.c). Factored by a complex band LU (zgbtrf) with a Schur complement for the
- * border: B z = c once per factorization, s = d - r^T z, then per right-hand side B y = b_B,
- * x_h = (b_h - r^T y) / s, x_B = y - z x_h. O(nb kd^2) to factor, O(nb kd) per solve; no dense
- * nb x nb storage.
+ * (control/freqresp.c). Factored by a complex band LU (band_lu.c, as zgbtrf) with a Schur
+ * complement for the border: B z = c once per factorization, s = d - r^T z, then per right-hand
+ * side B y = b_B, x_h = (b_h - r^T y) / s, x_B = y - z x_h. O(nb kd^2) to factor, O(nb kd) per
+ * solve; no dense nb x nb storage.
  */
 #ifndef RB_LINALG_BORDERED_COMPLEX_H
 #define RB_LINALG_BORDERED_COMPLEX_H
