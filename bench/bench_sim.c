@@ -515,16 +515,18 @@ static void cli_process_overhead(void)
     }
     const double integration = lib[2], startup = wall[0];
     for (int r = 0; r < 2; r++) printf("  %-46s %7.1f ms\n", names[r], 1e3 * wall[r]);
-    printf("  %-46s %6s %7s %8s %8s %8s %7s %8s %6s\n", "", "whole", "integr.", "start-up", "sampling", "format.",
-           "rest", "overhead", "ratio");
+    printf("  %-46s %6s %7s %8s %8s %8s %7s %8s %6s %6s\n", "", "whole", "integr.", "start-up", "sampling",
+           "format.", "rest", "overhead", "ratio", "parts");
     for (int r = 2; r < 5; r++) {
         const double overhead = wall[r] - integration, sampling = noop[r] - noop[2], format = fmt[r] - noop[r];
-        const double rest = overhead - startup - sampling - format;
-        printf("  %-46s %6.1f %7.1f %8.1f %8.1f %8.1f %7.1f %8.1f %5.2fx%s\n", names[r], 1e3 * wall[r],
+        const double rest = overhead - startup - sampling - format, parts = startup + sampling + format;
+        printf("  %-46s %6.1f %7.1f %8.1f %8.1f %8.1f %7.1f %8.1f %5.2fx %5.2fx%s\n", names[r], 1e3 * wall[r],
                1e3 * integration, 1e3 * startup, 1e3 * sampling, 1e3 * format, 1e3 * rest, 1e3 * overhead,
-               overhead / integration, overhead < integration ? "" : " (target < 1 NOT met)");
+               overhead / integration, parts / integration, parts < integration ? " (met)" : " (NOT met)");
     }
-    printf("  (ms; integration: the CLI's library time at 2 rows; rest: model file, set-up, writing, commit, exit)\n");
+    printf("  (ms; integration: the CLI's library time at 2 rows; rest: model file, set-up, writing, commit, exit;\n"
+           "   ratio: overhead / integration; parts: (start-up + sampling + formatting) / integration, the issue's\n"
+           "   target (< 1); the benchmark case writes a row every 0.1 s, the CLI's default output.step is 0.01 s)\n");
     printf("  the commit of one output (write, fsync, rename, fsync of the directory): %.2f ms (2001-row size)\n",
            1e3 * commit_cost(csv, 2001 * 300));
     unlink(csv);
