@@ -4,7 +4,8 @@
  *     atol 1e-9): a flat last column means cost linear in n.
  *  2. Work-precision at n = 8, 16, 64: each run as (wall time, max |tip error| over 0..20 s every
  *     0.1 s) against a tight SciPy Radau reference (bench/scipy_reference.py, rtol 1e-8; at
- *     rtol 1e-10 the script ran for over an hour at n = 16 on the shared machine), for
+ *     rtol 1e-10 the script ran for over an hour at n = 16 on the shared machine; at n = 64 a
+ *     Radau run at rtol 1e-11 instead, and SciPy only down to rtol 1e-6: see reference()), for
  *     Radau, BDF and the SciPy script at several tolerances; then, for every SciPy point, the
  *     fastest rotbeam run at least as accurate and the speed ratio.
  *  3. The same for a torque-driven free hub (Table 1 system, 1 N m, 10 s) and a digital PPF+MEF
@@ -166,17 +167,37 @@ static void print_point(const char *name, const point *pt)
            pt->steps, 1e6 * pt->wall / (double)(pt->steps > 0 ? pt->steps : 1));
 }
 
-static int work_precision(int n, const char *python, const char *script, int quick)
+/* The tight reference of the work-precision study: SciPy Radau at rtol 1e-8 up to n = 16; above,
+   a Radau run at rtol 1e-11 (the script at n = 64 had not finished rtol 1e-8 after 48 min of CPU
+   time, rtol 1e-7 after more than 10 min; at n = 16 the two references agree to 7e-11 m).
+   Returns 0 on success. */
+static int reference(int n, const char *python, const char *script, series *ref)
 {
-    series ref;
     double wref = 0;
-    if (python_run(python, script, n, 1e-8, 1e-11, &ref, &wref, NULL)) {
+    if (n > 16) {
+        const rb_params p = kane(n);
+        const rb_sim_options o = kane_options(RB_METHOD_RADAU, 1e-11, 1e-14);
+        rb_sim_stats st;
+        if (run(&p, &o, ref, &wref, &st)) return 1;
+        printf("\n2. n = %d, work-precision: max |tip error| over 0..20 s (every 0.1 s) against Radau at\n"
+               "   rtol 1e-11, atol 1e-14 (%.2f s, %ld steps; SciPy at rtol 1e-8 does not finish in an hour here)\n",
+               n, wref, st.steps);
+        return 0;
+    }
+    if (python_run(python, script, n, 1e-8, 1e-11, ref, &wref, NULL)) {
         printf("SciPy comparison at n = %d skipped: could not run %s %s\n", n, python, script);
         return 1;
     }
     printf("\n2. n = %d, work-precision: max |tip error| over 0..20 s (every 0.1 s) against SciPy Radau at\n"
            "   rtol 1e-8, atol 1e-11 (its own time %.2f s)\n",
            n, wref);
+    return 0;
+}
+
+static int work_precision(int n, const char *python, const char *script, int quick)
+{
+    series ref;
+    if (reference(n, python, script, &ref)) return 1;
     point rad[33], bdf[7], sci[10];
     int nr = 0, nb = 0, ns = 0;
     const rb_params p = kane(n);
@@ -217,6 +238,7 @@ static int work_precision(int n, const char *python, const char *script, int qui
     }
     for (int i = 0; i < (quick ? 4 : 10); i++) {
         const double tol = pow(10.0, -3 - (quick ? 1.0 : 0.5) * i);
+        if (n > 16 && tol < 0.99e-6) break; /* the script's time explodes below rtol 1e-6 at n = 64 */
         series sp;
         point *pt = &sci[ns];
         double w2 = INFINITY; /* the faster of 2 runs, as rotbeam's fastest of 3 (shared machine) */
